@@ -1,0 +1,76 @@
+"""Locate the project's lmp and plugin and run LAMMPS inputs (decks or inline scripts).
+
+Paths come from the environment (set by CTest and scripts/*) or default to the bootstrap's locations:
+LMP_BINARY, DISLOCATION_PLUGIN, MPIEXEC, MPIEXEC_EXTRA_FLAGS.
+"""
+import os
+import shlex
+import subprocess
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DECK = ROOT / "inputs" / "in.dislocation.lmp"
+
+
+def lmp_binary():
+    return os.environ.get("LMP_BINARY", str(ROOT / ".deps" / "prefix" / "bin" / "lmp"))
+
+
+def plugin_path():
+    return os.environ.get("DISLOCATION_PLUGIN", str(ROOT / "build" / "dislocationplugin.so"))
+
+
+def mpi_prefix(nprocs):
+    """Command prefix for nprocs MPI ranks (empty for a serial run)."""
+    if nprocs <= 1:
+        return []
+    mpiexec = os.environ.get("MPIEXEC") or "mpirun"
+    extra = shlex.split(os.environ.get("MPIEXEC_EXTRA_FLAGS", ""))
+    if os.geteuid() == 0 and "--allow-run-as-root" not in extra:
+        extra.append("--allow-run-as-root")
+    return [mpiexec, *extra, "--oversubscribe", "-np", str(nprocs)]
+
+
+class LammpsError(RuntimeError):
+    """A LAMMPS run that exited non-zero; .output holds its stdout+stderr."""
+
+    def __init__(self, message, output, returncode):
+        super().__init__(message)
+        self.output = output
+        self.returncode = returncode
+
+
+def run_lammps(input_file, variables=None, nprocs=1, cwd=None, check=True, timeout=None, extra_args=()):
+    """Run `lmp -in input_file -var k v ...` with the plugin path preset as variable 'plugin'.
+
+    Returns the CompletedProcess (text). With check=True a non-zero exit raises LammpsError carrying the
+    output. cwd defaults to the repository root, where the decks' include paths are relative to.
+    """
+    vars_ = {"plugin": plugin_path()}
+    vars_.update({k: str(v) for k, v in (variables or {}).items()})
+    cmd = [*mpi_prefix(nprocs), lmp_binary(), "-in", str(input_file), "-nocite", *extra_args]
+    for key, value in vars_.items():
+        cmd += ["-var", key, value]
+    env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
+    proc = subprocess.run(cmd, cwd=str(cwd or ROOT), capture_output=True, text=True, timeout=timeout, env=env)
+    if check and proc.returncode != 0:
+        out = proc.stdout + proc.stderr
+        raise LammpsError(f"lmp exited {proc.returncode}: {' '.join(cmd)}\n{out[-3000:]}", out, proc.returncode)
+    return proc
+
+
+def run_script(text, workdir, nprocs=1, check=True, timeout=None, variables=None):
+    """Write an inline LAMMPS script to workdir/in.lmp and run it there (plugin path in ${plugin})."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    path = workdir / "in.lmp"
+    path.write_text(text)
+    return run_lammps(path, variables=variables, nprocs=nprocs, cwd=workdir, check=check, timeout=timeout,
+                      extra_args=("-log", str(workdir / "log.lammps")))
+
+
+def run_case(outdir, nprocs=1, timeout=None, **variables):
+    """Run the main deck for one case into outdir (relative paths resolved against the repository root)."""
+    variables = dict(variables, outdir=str(Path(outdir).resolve()))
+    return run_lammps(DECK, variables=variables, nprocs=nprocs, timeout=timeout,
+                      extra_args=("-log", "none"))

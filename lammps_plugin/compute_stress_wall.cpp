@@ -1,0 +1,105 @@
+/* ----------------------------------------------------------------------
+   compute stress/wall
+
+   vector = {sigma_xy, sigma_yy} of the top wall, then of the bottom wall:
+   the net pair force F on a wall's atoms over the area L*thickness, divided by
+   the modulus. Forces between atoms of the same wall cancel in the sum, so F
+   is the force the other particles exert on the wall. Signs: compressive
+   sigma_yy > 0; sigma_xy > 0 when the medium resists the top wall moving in +x:
+     top:    sigma_xy = -Fx/A,  sigma_yy = +Fy/A
+     bottom: sigma_xy = +Fx/A,  sigma_yy = -Fy/A
+   The forces are summed by an internal fix that runs before every fix defined
+   after this compute, so constraints on the walls do not hide them.
+------------------------------------------------------------------------- */
+
+#include "compute_stress_wall.h"
+
+#include "domain.h"
+#include "error.h"
+#include "fix_stress_wall_store.h"
+#include "group.h"
+#include "modify.h"
+#include "update.h"
+
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+// fixes allowed to act in post_force before the store: they leave fx, fy alone
+static const char *const HARMLESS_POST_FORCE[] = {"enforce2d", "store/force"};
+
+ComputeStressWall::ComputeStressWall(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), thickness(0.0), modulus(1.0), store(nullptr)
+{
+  if (narg < 7)
+    error->all(FLERR, "Illegal compute stress/wall command: expected "
+               "'compute ID all stress/wall bottom-group top-group thickness d [modulus E]'");
+  if (group->find(arg[3]) < 0) error->all(FLERR, "Compute stress/wall: bottom wall group {} does not exist", arg[3]);
+  if (group->find(arg[4]) < 0) error->all(FLERR, "Compute stress/wall: top wall group {} does not exist", arg[4]);
+  if (strcmp(arg[3], arg[4]) == 0) error->all(FLERR, "Compute stress/wall: bottom and top wall groups must differ");
+
+  int iarg = 5;
+  while (iarg < narg) {
+    if (iarg + 2 > narg) error->all(FLERR, "Compute stress/wall: keyword {} needs a value", arg[iarg]);
+    if (strcmp(arg[iarg], "thickness") == 0) {
+      thickness = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(thickness > 0.0)) error->all(FLERR, "Compute stress/wall: thickness {} must be > 0", thickness);
+    } else if (strcmp(arg[iarg], "modulus") == 0) {
+      modulus = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(modulus > 0.0)) error->all(FLERR, "Compute stress/wall: modulus {} must be > 0", modulus);
+    } else
+      error->all(FLERR, "Compute stress/wall: unknown keyword '{}'", arg[iarg]);
+    iarg += 2;
+  }
+  if (thickness == 0.0) error->all(FLERR, "Compute stress/wall: keyword 'thickness' is required");
+  if (domain->dimension != 2) error->all(FLERR, "Compute stress/wall requires dimension 2");
+  if (!domain->xperiodic) error->all(FLERR, "Compute stress/wall requires a periodic x boundary");
+
+  vector_flag = 1;
+  size_vector = 4;
+  extvector = 0;
+  vector = new double[size_vector];
+
+  id_store = std::string(id) + "_STORE";
+  store = dynamic_cast<FixStressWallStore *>(
+      modify->add_fix(id_store + " all STRESS/WALL/STORE " + arg[3] + " " + arg[4]));
+}
+
+ComputeStressWall::~ComputeStressWall()
+{
+  if (modify->nfix && modify->find_fix(id_store) >= 0) modify->delete_fix(id_store);
+  delete[] vector;
+}
+
+void ComputeStressWall::init()
+{
+  const int istore = modify->find_fix(id_store);
+  if (istore < 0) error->all(FLERR, "Compute stress/wall: its internal fix {} was deleted", id_store);
+  store = dynamic_cast<FixStressWallStore *>(modify->fix[istore]);
+
+  for (int i = 0; i < istore; i++) {
+    if (!(modify->fmask[i] & POST_FORCE)) continue;
+    bool harmless = false;
+    for (const char *s : HARMLESS_POST_FORCE) harmless = harmless || strcmp(modify->fix[i]->style, s) == 0;
+    if (!harmless)
+      error->all(FLERR, "Compute stress/wall must be defined before fix {} ({}), which changes forces "
+                 "before the wall forces are stored", modify->fix[i]->id, modify->fix[i]->style);
+  }
+}
+
+void ComputeStressWall::compute_vector()
+{
+  invoked_vector = update->ntimestep;
+  if (store->stored_step != update->ntimestep)
+    error->all(FLERR, "Compute stress/wall: no wall forces stored on step {} (invoke it during a run)",
+               update->ntimestep);
+
+  double force[4];
+  MPI_Allreduce(store->wall_force, force, 4, MPI_DOUBLE, MPI_SUM, world);
+  const double scale = 1.0 / (domain->xprd * thickness * modulus);
+  vector[0] = -force[2] * scale;    // top sigma_xy
+  vector[1] = force[3] * scale;     // top sigma_yy
+  vector[2] = force[0] * scale;     // bottom sigma_xy
+  vector[3] = -force[1] * scale;    // bottom sigma_yy
+}

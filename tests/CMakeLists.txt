@@ -1,0 +1,27 @@
+# Test registration. LAMMPS-driven checks are shell or pytest scripts run with the project's lmp and plugin;
+# pytest always runs under Debian's /usr/bin/python3 (the python3 first on PATH may lack the packages).
+set(PYTHON_FOR_TESTS "/usr/bin/python3" CACHE FILEPATH "Python interpreter with Debian's numpy/pytest/ase/MDAnalysis")
+set(TEST_ENV
+  "LMP_BINARY=${LAMMPS_BINARY}"
+  "DISLOCATION_PLUGIN=$<TARGET_FILE:dislocationplugin>"
+  "MPIEXEC=${MPIEXEC_EXECUTABLE}"
+  "MPIEXEC_EXTRA_FLAGS=${MPIEXEC_EXTRA_FLAGS}"
+  "PROJECT_ROOT=${CMAKE_SOURCE_DIR}"
+  "PYTHONPATH=${CMAKE_SOURCE_DIR}"
+  "PYTHONDONTWRITEBYTECODE=1"
+  "OMPI_MCA_rmaps_base_oversubscribe=1"
+  "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+foreach(script lmp_features plugin_load)
+  add_test(NAME ${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_${script}.sh)
+  set_tests_properties(${script} PROPERTIES ENVIRONMENT "${TEST_ENV}")
+endforeach()
+
+file(GLOB PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+foreach(file ${PYTHON_TESTS})
+  get_filename_component(name ${file} NAME_WE)
+  add_test(NAME py_${name}
+           COMMAND ${PYTHON_FOR_TESTS} -m pytest -q -p no:cacheprovider ${file}
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(py_${name} PROPERTIES ENVIRONMENT "${TEST_ENV}" TIMEOUT 1200)
+endforeach()

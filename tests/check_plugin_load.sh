@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The plugin loads into the project's lmp and registers every style it provides.
+set -euo pipefail
+out=$(printf 'plugin load %s\nplugin list\n' "$DISLOCATION_PLUGIN" | "$LMP_BINARY" -log none -echo none)
+for style in "fix style plugin dislocation/lattice" "fix style plugin STRESS/WALL/STORE" \
+             "compute style plugin coord/mean" "compute style plugin stress/wall"; do
+  grep -qF "$style" <<<"$out" || { echo "FAIL: '$style' missing from plugin list"; echo "$out"; exit 1; }
+done
+n=$(grep -c 'style plugin' <<<"$out")
+[ "$n" -eq 4 ] || { echo "FAIL: expected 4 plugin styles, found $n"; echo "$out"; exit 1; }
+echo "plugin registers its 4 styles"
