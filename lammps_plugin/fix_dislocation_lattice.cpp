@@ -137,10 +137,14 @@ void FixDislocationLattice::check_setup()
 {
   if (strcmp(group->names[igroup], "all") != 0)
     error->all(FLERR, "Fix dislocation/lattice must use group all");
-  for (int i = 0; i < modify->nfix; i++)
+  for (int i = 0; i < modify->nfix; i++) {
+    // Modify::add_fix() deletes a fix being replaced (same ID and style) and leaves its slot empty
+    if (modify->fix[i] == nullptr)
+      error->all(FLERR, "Fix dislocation/lattice is already defined (ID {}); it may be defined once", id);
     if (strcmp(modify->fix[i]->style, style) == 0)
       error->all(FLERR, "Fix dislocation/lattice is already defined (ID {}); it may be defined once",
                  modify->fix[i]->id);
+  }
   if (domain->dimension != 2) error->all(FLERR, "Fix dislocation/lattice requires dimension 2");
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag)
     error->all(FLERR, "Fix dislocation/lattice requires atom style sphere (radius, rmass, omega)");
