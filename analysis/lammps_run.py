@@ -52,6 +52,8 @@ def run_lammps(input_file, variables=None, nprocs=1, cwd=None, check=True, timeo
     for key, value in vars_.items():
         cmd += ["-var", key, value]
     env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
+    if os.environ.get("LMP_PRELOAD"):    # sanitizer runtimes for a sanitized plugin, for lmp only
+        env["LD_PRELOAD"] = os.environ["LMP_PRELOAD"]
     proc = subprocess.run(cmd, cwd=str(cwd or ROOT), capture_output=True, text=True, timeout=timeout, env=env)
     if check and proc.returncode != 0:
         out = proc.stdout + proc.stderr

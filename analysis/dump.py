@@ -1,0 +1,133 @@
+"""Read LAMMPS text dumps (dump custom / write_dump custom), any number of frames.
+
+    frames = read_dump("runs/case/shear.dump")
+    f = frames[-1]
+    f["timestep"], f["natoms"], f["box"], f["boundary"], f["columns"]["x"], ...
+
+Each frame is a dict:
+    timestep  int
+    natoms    int
+    boundary  the BOX BOUNDS flags, e.g. ["pp", "ff", "pp"]
+    box       (3, 2) float array [[xlo, xhi], [ylo, yhi], [zlo, zhi]] (orthogonal boxes; for a triclinic
+              dump the three tilt factors are in frame["tilt"] and box holds the bounding-box values)
+    names     column names in file order
+    columns   {name: 1-d array}; 'id', 'type', 'mol', 'proc' are int64, every other column float64
+
+A truncated last frame (run still writing, or killed) is dropped; a malformed complete frame raises
+DumpError.
+"""
+from pathlib import Path
+
+import numpy as np
+
+INT_COLUMNS = {"id", "type", "mol", "proc", "procp1", "element_id"}
+
+
+class DumpError(ValueError):
+    """A file that is not a LAMMPS text dump, or a malformed frame."""
+
+
+def _parse_frame(lines, pos, path):
+    """Parse one frame starting at lines[pos] ('ITEM: TIMESTEP'); return (frame, next pos) or None if
+    the file ends before the frame is complete."""
+    n = len(lines)
+
+    def need(k):
+        if pos + k > n:
+            raise EOFError
+
+    try:
+        need(2)
+        timestep = int(lines[pos + 1].split()[0])
+        pos += 2
+        need(2)
+        if not lines[pos].startswith("ITEM: NUMBER OF ATOMS"):
+            raise DumpError(f"{path}: expected 'ITEM: NUMBER OF ATOMS' at line {pos + 1}, got {lines[pos]!r}")
+        natoms = int(lines[pos + 1])
+        pos += 2
+        need(4)
+        head = lines[pos]
+        if not head.startswith("ITEM: BOX BOUNDS"):
+            raise DumpError(f"{path}: expected 'ITEM: BOX BOUNDS' at line {pos + 1}, got {head!r}")
+        flags = head.split()[3:]
+        triclinic = bool(flags) and flags[0] == "xy"
+        boundary = flags[3:] if triclinic else flags
+        bounds = np.array([[float(v) for v in lines[pos + 1 + k].split()] for k in range(3)])
+        pos += 4
+        need(1)
+        head = lines[pos]
+        if not head.startswith("ITEM: ATOMS"):
+            raise DumpError(f"{path}: expected 'ITEM: ATOMS' at line {pos + 1}, got {head!r}")
+        names = head.split()[2:]
+        pos += 1
+        need(natoms)
+        body = lines[pos:pos + natoms]
+        if natoms and body[-1].startswith("ITEM:"):
+            raise DumpError(f"{path}: frame at timestep {timestep} has fewer than {natoms} atom lines")
+        pos += natoms
+    except EOFError:
+        return None
+    except (ValueError, IndexError) as exc:
+        if isinstance(exc, DumpError):
+            raise
+        raise DumpError(f"{path}: malformed frame header near line {pos + 1}: {exc}") from None
+
+    table = [ln.split() for ln in body]
+    if any(len(r) != len(names) for r in table):
+        if pos == n and len(table[-1]) < len(names) and all(len(r) == len(names) for r in table[:-1]):
+            return None   # the file ends inside the frame's last line: a dump still being written
+        raise DumpError(f"{path}: frame at timestep {timestep}: rows do not all have {len(names)} columns")
+    columns = {}
+    for k, name in enumerate(names):
+        dtype = np.int64 if name in INT_COLUMNS else np.float64
+        try:
+            columns[name] = np.array([r[k] for r in table], dtype=dtype) if natoms else np.zeros(0, dtype)
+        except ValueError as exc:
+            raise DumpError(f"{path}: timestep {timestep}, column {name}: {exc}") from None
+    frame = {"timestep": timestep, "natoms": natoms, "boundary": boundary, "box": bounds[:, :2].copy(),
+             "names": names, "columns": columns}
+    if triclinic:
+        frame["tilt"] = bounds[:, 2].copy()
+    return frame, pos
+
+
+def iter_dump(path):
+    """Yield the complete frames of a dump file in order."""
+    path = Path(path)
+    lines = path.read_text().splitlines()
+    pos = 0
+    while pos < len(lines):
+        if not lines[pos].strip():
+            pos += 1
+            continue
+        if not lines[pos].startswith("ITEM: TIMESTEP"):
+            raise DumpError(f"{path}: expected 'ITEM: TIMESTEP' at line {pos + 1}, got {lines[pos]!r}")
+        parsed = _parse_frame(lines, pos, path)
+        if parsed is None:
+            return  # truncated last frame
+        frame, pos = parsed
+        yield frame
+
+
+def read_dump(path):
+    """All complete frames of a dump file, as a list of frame dicts (see the module docstring)."""
+    return list(iter_dump(path))
+
+
+def last_frame(path):
+    """The last complete frame, or None for a file without one."""
+    frame = None
+    for frame in iter_dump(path):
+        pass
+    return frame
+
+
+def sorted_by_id(frame):
+    """A copy of frame with every column ordered by atom id (dumps without 'sort id' are unordered)."""
+    cols = frame["columns"]
+    if "id" not in cols:
+        return frame
+    order = np.argsort(cols["id"], kind="stable")
+    out = dict(frame)
+    out["columns"] = {k: v[order] for k, v in cols.items()}
+    return out

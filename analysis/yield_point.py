@@ -1,0 +1,193 @@
+"""Yield point of a shear run: the first drop of the shear stress (paper, Introduction para. 3: "the term
+'yielding' refers mechanically to the event marked by the first drop in shear stress"; Fig. 3a marks it
+with vertical lines, and sigma*_xy, sigma*_yy of Fig. 4 are the stresses there).
+
+The rule (docs/analysis.md)
+---------------------------
+s = sigma_xy/E is the mean of the top- and bottom-wall values (they differ only by the inertia of the bulk).
+With M_j = max(s_0..s_j) the running maximum, p_j its (first) index and m_j = min(s_0..s_{p_j}) the lowest
+value before that maximum, the threshold at sample j is
+
+    thr_j = max(drop_frac * |M_j|,  floor),   floor = abs_threshold  if given,  else  noise_k * noise
+
+and the first drop is the first j with
+
+    M_j - s_j > thr_j      (the stress fell from its running maximum by more than the threshold)
+    M_j - m_j > thr_j      (and that maximum rose above what came before it by more than the threshold)
+
+holding for `min_drop_samples` consecutive samples. The yield point is p_j, the running maximum before
+that drop: gamma* = gamma[p], sigma*_xy/E = s[p], sigma*_yy/E = mean wall sigma_yy/E at p.
+
+Why these pieces:
+- drop_frac (default 0.05): a drop is a relative event, and the stress level varies by orders of
+  magnitude with mu (paper Fig. 4a); 5 % sits above the slow ~1-2 % wander of a gliding plateau in small
+  systems and well below the drops at yield (tens of % at mu = 0).
+- noise floor (default noise_k = 10 times the noise): near zero stress (start of the run, mu = 0 where the
+  Peierls stress is ~1e-5 E) the relative test alone would fire on fluctuations. The noise is estimated
+  from the early part of the run (first noise_window of the samples, at least noise_min_points) as the
+  robust scale of second differences, 1.4826*MAD(diff2)/sqrt(6): a straight or gently curved rise has
+  second differences ~0, white noise of std sigma has std sqrt(6)*sigma, and the median ignores a drop
+  or spike inside the window. The largest drawdown of N white-noise samples grows like the range,
+  ~6.5 sigma for N = 1e3, ~7.7 sigma for N = 1e4, so k = 10 keeps pure noise from reading as a yield.
+- the rise condition: a drop counts only after a loading at least as large; the very start of a run
+  (stress ~0, possibly dipping first, as the mu = 0 runs do) has nothing to yield from.
+- min_drop_samples (default 1): the paper's "first drop"; raise it to ignore single-sample glitches.
+
+No drop found -> None ("no yield"); fewer than min_points (default 8) usable samples -> None as well.
+CLI:  /usr/bin/python3 -m analysis.yield_point runs/case/shear.csv [--drop-frac 0.05 ...]  (prints JSON)
+"""
+import argparse
+import json
+import math
+import sys
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+DEFAULTS = dict(drop_frac=0.05, noise_k=10.0, abs_threshold=None, noise_window=0.2, noise_min_points=8,
+                min_points=8, min_drop_samples=1)
+
+
+@dataclass
+class YieldPoint:
+    index: int            # row of the yield point in the input arrays
+    gamma: float          # gamma*
+    sxy: float            # sigma*_xy/E (mean of both walls)
+    syy: float            # sigma*_yy/E (mean of both walls), nan when not given
+    drop_index: int       # first row where the drop criterion holds
+    drop_gamma: float
+    threshold: float      # thr at the drop row
+    noise: float          # noise estimate used for the floor (nan when abs_threshold was given)
+
+    def as_dict(self):
+        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in asdict(self).items()}
+
+
+def estimate_noise(s, window=DEFAULTS["noise_window"], min_points=DEFAULTS["noise_min_points"]):
+    """Robust white-noise std of the early part of s: 1.4826*MAD(second differences)/sqrt(6) over the
+    first max(min_points, window*len(s)) samples. 0.0 for a smooth series; nan if fewer than 3 samples."""
+    s = np.asarray(s, float)
+    n = min(len(s), max(int(min_points), int(math.ceil(window * len(s)))))
+    if n < 3:
+        return float("nan")
+    d2 = np.diff(s[:n], 2)
+    return float(1.4826 * np.median(np.abs(d2 - np.median(d2))) / math.sqrt(6.0))
+
+
+def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k=DEFAULTS["noise_k"],
+               abs_threshold=DEFAULTS["abs_threshold"], noise_window=DEFAULTS["noise_window"],
+               noise_min_points=DEFAULTS["noise_min_points"], min_points=DEFAULTS["min_points"],
+               min_drop_samples=DEFAULTS["min_drop_samples"]):
+    """First-drop yield point of sigma_xy(gamma) (rule in the module docstring), or None.
+
+    gamma, sxy, syy: 1-d arrays of equal length in strain order; rows with a non-finite gamma or sxy are
+    skipped (indices still refer to the input arrays). Returns a YieldPoint or None (no drop, or fewer
+    than min_points usable rows).
+    """
+    gamma = np.asarray(gamma, float)
+    sxy = np.asarray(sxy, float)
+    if gamma.shape != sxy.shape or gamma.ndim != 1:
+        raise ValueError(f"gamma and sxy must be 1-d of equal length, got {gamma.shape} and {sxy.shape}")
+    syy_arr = np.full_like(sxy, np.nan) if syy is None else np.asarray(syy, float)
+    if syy_arr.shape != sxy.shape:
+        raise ValueError(f"syy has shape {syy_arr.shape}, sxy {sxy.shape}")
+    if not 0.0 <= drop_frac < 1.0:
+        raise ValueError(f"drop_frac = {drop_frac} must be in [0, 1)")
+    if abs_threshold is not None and not abs_threshold >= 0.0:
+        raise ValueError(f"abs_threshold = {abs_threshold} must be >= 0")
+    if min_drop_samples < 1:
+        raise ValueError("min_drop_samples must be >= 1")
+
+    rows = np.nonzero(np.isfinite(gamma) & np.isfinite(sxy))[0]
+    if len(rows) < max(int(min_points), 3):
+        return None
+    s = sxy[rows]
+
+    if abs_threshold is None:
+        noise = estimate_noise(s, noise_window, noise_min_points)
+        floor = noise_k * noise
+    else:
+        noise = float("nan")
+        floor = float(abs_threshold)
+
+    running_max = np.maximum.accumulate(s)
+    # first index of the running maximum, and the minimum up to it
+    is_new_max = np.empty(len(s), bool)
+    is_new_max[0] = True
+    is_new_max[1:] = s[1:] > running_max[:-1]
+    peak = np.maximum.accumulate(np.where(is_new_max, np.arange(len(s)), 0))
+    low_before_peak = np.minimum.accumulate(s)[peak]
+
+    thr = np.maximum(drop_frac * np.abs(running_max), floor)
+    drawdown = running_max - s
+    rise = running_max - low_before_peak
+    hit = (drawdown > thr) & (rise > thr)
+    if min_drop_samples > 1:
+        # the drop must persist: min_drop_samples consecutive hits below the same running maximum
+        run = np.zeros(len(s), int)
+        for j in range(len(s)):
+            run[j] = (run[j - 1] + 1 if j and hit[j - 1] and peak[j - 1] == peak[j] else 1) if hit[j] else 0
+        starts = np.nonzero(run >= min_drop_samples)[0]
+        first = starts[0] - min_drop_samples + 1 if len(starts) else None
+    else:
+        idx = np.nonzero(hit)[0]
+        first = idx[0] if len(idx) else None
+    if first is None:
+        return None
+    p = int(peak[first])
+    i, j = int(rows[p]), int(rows[first])
+    return YieldPoint(index=i, gamma=float(gamma[i]), sxy=float(sxy[i]), syy=float(syy_arr[i]),
+                      drop_index=j, drop_gamma=float(gamma[j]), threshold=float(thr[first]), noise=noise)
+
+
+def yield_from_series(series, **params):
+    """find_yield on a case series (read_series / read_series_dict output): mean of the two walls."""
+    from .series import wall_mean
+    sxy, syy = wall_mean(series)
+    return find_yield(series["gamma"], sxy, syy, **params)
+
+
+def yield_report(csv_path, **params):
+    """JSON-ready dict for a shear.csv: {'file', 'samples', 'params', 'yield': {...} or None, 'reason'}."""
+    from .series import read_series
+    series = read_series(csv_path)
+    used = dict(DEFAULTS, **params)
+    yp = yield_from_series(series, **used)
+    out = {"file": str(csv_path), "samples": int(len(series)), "params": used}
+    if yp is not None:
+        out["yield"] = yp.as_dict()
+        out["yield"]["step"] = int(series["step"][yp.index])
+        out["reason"] = "first drop of sigma_xy found"
+    else:
+        out["yield"] = None
+        n_ok = int(np.sum(np.isfinite(series["gamma"])))
+        out["reason"] = (f"series too short ({n_ok} samples < min_points = {used['min_points']})"
+                         if n_ok < max(used["min_points"], 3) else "no drop of sigma_xy beyond the threshold")
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python3 -m analysis.yield_point",
+                                 description="First-drop yield point of a case's shear.csv (JSON on stdout).")
+    ap.add_argument("csv", help="shear.csv of a case")
+    ap.add_argument("--drop-frac", type=float, default=DEFAULTS["drop_frac"],
+                    help="relative drop below the running maximum (default %(default)s)")
+    ap.add_argument("--noise-k", type=float, default=DEFAULTS["noise_k"],
+                    help="noise floor in units of the early-run noise estimate (default %(default)s)")
+    ap.add_argument("--abs-threshold", type=float, default=None,
+                    help="absolute floor in sigma/E, replacing noise_k*noise")
+    ap.add_argument("--min-drop-samples", type=int, default=DEFAULTS["min_drop_samples"],
+                    help="consecutive samples the drop must last (default %(default)s)")
+    args = ap.parse_args(argv)
+    try:
+        report = yield_report(args.csv, drop_frac=args.drop_frac, noise_k=args.noise_k,
+                              abs_threshold=args.abs_threshold, min_drop_samples=args.min_drop_samples)
+    except (OSError, ValueError) as exc:
+        print(f"yield_point: {exc}", file=sys.stderr)
+        return 2
+    print(json.dumps(report, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
