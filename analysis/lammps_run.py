@@ -48,7 +48,8 @@ def run_lammps(input_file, variables=None, nprocs=1, cwd=None, check=True, timeo
     """
     vars_ = {"plugin": plugin_path()}
     vars_.update({k: str(v) for k, v in (variables or {}).items()})
-    cmd = [*mpi_prefix(nprocs), lmp_binary(), "-in", str(input_file), "-nocite", *extra_args]
+    # line-buffered stdout: an error raised on one rank ends in MPI_Abort, which discards buffered output
+    cmd = [*mpi_prefix(nprocs), "stdbuf", "-oL", lmp_binary(), "-in", str(input_file), "-nocite", *extra_args]
     for key, value in vars_.items():
         cmd += ["-var", key, value]
     env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
@@ -71,8 +72,8 @@ def run_script(text, workdir, nprocs=1, check=True, timeout=None, variables=None
                       extra_args=("-log", str(workdir / "log.lammps")))
 
 
-def run_case(outdir, nprocs=1, timeout=None, **variables):
+def run_case(outdir, nprocs=1, timeout=None, check=True, **variables):
     """Run the main deck for one case into outdir (relative paths resolved against the repository root)."""
     variables = dict(variables, outdir=str(Path(outdir).resolve()))
-    return run_lammps(DECK, variables=variables, nprocs=nprocs, timeout=timeout,
+    return run_lammps(DECK, variables=variables, nprocs=nprocs, timeout=timeout, check=check,
                       extra_args=("-log", "none"))
