@@ -14,6 +14,7 @@
 
 #include "compute_stress_wall.h"
 
+#include "atom.h"
 #include "domain.h"
 #include "error.h"
 #include "fix_stress_wall_store.h"
@@ -61,6 +62,8 @@ ComputeStressWall::ComputeStressWall(LAMMPS *lmp, int narg, char **arg) :
   extvector = 0;
   vector = new double[size_vector];
 
+  id_bottom = arg[3];
+  id_top = arg[4];
   id_store = std::string(id) + "_STORE";
   store = dynamic_cast<FixStressWallStore *>(
       modify->add_fix(id_store + " all STRESS/WALL/STORE " + arg[3] + " " + arg[4]));
@@ -77,6 +80,17 @@ void ComputeStressWall::init()
   const int istore = modify->find_fix(id_store);
   if (istore < 0) error->all(FLERR, "Compute stress/wall: its internal fix {} was deleted", id_store);
   store = dynamic_cast<FixStressWallStore *>(modify->fix[istore]);
+
+  // an atom in both walls would be summed into one of them only
+  const int bottombit = group->bitmask[group->find(id_bottom)];
+  const int topbit = group->bitmask[group->find(id_top)];
+  bigint nboth_local = 0, nboth = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & bottombit) && (atom->mask[i] & topbit)) nboth_local++;
+  MPI_Allreduce(&nboth_local, &nboth, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (nboth > 0)
+    error->all(FLERR, "Compute stress/wall: {} atoms belong to both wall groups {} and {}", nboth, id_bottom,
+               id_top);
 
   for (int i = 0; i < istore; i++) {
     if (!(modify->fmask[i] & POST_FORCE)) continue;

@@ -26,7 +26,7 @@ class ComputeStressWall : public Compute {
 
  private:
   double thickness, modulus;
-  std::string id_store;
+  std::string id_bottom, id_top, id_store;
   class FixStressWallStore *store;
 };
 

@@ -7,14 +7,15 @@ set(TEST_ENV
   "MPIEXEC=${MPIEXEC_EXECUTABLE}"
   "MPIEXEC_EXTRA_FLAGS=${MPIEXEC_EXTRA_FLAGS}"
   "PROJECT_ROOT=${CMAKE_SOURCE_DIR}"
+  "LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR}"
   "PYTHONPATH=${CMAKE_SOURCE_DIR}"
   "PYTHONDONTWRITEBYTECODE=1"
   "OMPI_MCA_rmaps_base_oversubscribe=1"
   "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
-foreach(script lmp_features plugin_load)
+foreach(script lmp_features plugin_load sanitizers)
   add_test(NAME ${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_${script}.sh)
-  set_tests_properties(${script} PROPERTIES ENVIRONMENT "${TEST_ENV}")
+  set_tests_properties(${script} PROPERTIES ENVIRONMENT "${TEST_ENV}" TIMEOUT 1200)
 endforeach()
 
 file(GLOB PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
