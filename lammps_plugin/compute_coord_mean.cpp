@@ -5,6 +5,13 @@
    compute contact/atom). Every pair is tallied, whatever the group, so a
    particle's count includes contacts with particles outside the group
    (walls); the group only selects whose counts are reported and averaged.
+
+   The pairs come from the pair style's own radius-sized neighbour list
+   (pair granular's), which is rebuilt whenever atoms are re-sorted or
+   migrate. An occasional list of its own is not safe: LAMMPS 29Sep2021 does
+   not rebuild one that was built earlier on the step of a re-neighbouring
+   (the end of one run and the setup of the next), leaving it indexed by the
+   old atom order.
 ------------------------------------------------------------------------- */
 
 #include "compute_coord_mean.h"
@@ -18,12 +25,13 @@
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
+#include "pair.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
 
 ComputeCoordMean::ComputeCoordMean(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), nmax(0), contacts(nullptr), list(nullptr)
+    Compute(lmp, narg, arg), nmax(0), contacts(nullptr)
 {
   if (narg != 3) error->all(FLERR, "Illegal compute coord/mean command: it takes no arguments");
   if (!atom->radius_flag) error->all(FLERR, "Compute coord/mean requires per-atom radius (atom style sphere)");
@@ -43,19 +51,7 @@ ComputeCoordMean::~ComputeCoordMean()
 void ComputeCoordMean::init()
 {
   if (force->pair == nullptr)
-    error->all(FLERR, "Compute coord/mean requires a pair style (it sets the neighbor cutoff)");
-
-  // a radius-sized (granular) list holds every pair within r_i + r_j + skin
-  int irequest = neighbor->request(this, instance_me);
-  neighbor->requests[irequest]->size = 1;
-  neighbor->requests[irequest]->pair = 0;
-  neighbor->requests[irequest]->compute = 1;
-  neighbor->requests[irequest]->occasional = 1;
-}
-
-void ComputeCoordMean::init_list(int /*id*/, NeighList *ptr)
-{
-  list = ptr;
+    error->all(FLERR, "Compute coord/mean requires a pair style (it uses the pair's neighbor list)");
 }
 
 void ComputeCoordMean::compute_peratom()
@@ -69,7 +65,11 @@ void ComputeCoordMean::compute_peratom()
     vector_atom = contacts;
   }
 
-  neighbor->build_one(list);
+  const NeighList *list = force->pair->list;
+  // requests of the current run are kept as old_requests, indexed like the lists
+  if (list == nullptr || list->index >= neighbor->old_nrequest || !neighbor->old_requests[list->index]->size)
+    error->all(FLERR, "Compute coord/mean requires a pair style with a radius-sized neighbor list "
+               "(e.g. pair_style granular)");
 
   const double *const *x = atom->x;
   const double *radius = atom->radius;

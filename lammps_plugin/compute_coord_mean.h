@@ -20,7 +20,6 @@ class ComputeCoordMean : public Compute {
   ComputeCoordMean(class LAMMPS *, int, char **);
   ~ComputeCoordMean() override;
   void init() override;
-  void init_list(int, class NeighList *) override;
   double compute_scalar() override;
   void compute_peratom() override;
   int pack_reverse_comm(int, int, double *) override;
@@ -30,7 +29,6 @@ class ComputeCoordMean : public Compute {
  private:
   int nmax;
   double *contacts;
-  class NeighList *list;
 };
 
 }    // namespace LAMMPS_NS

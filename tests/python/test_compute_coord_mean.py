@@ -174,6 +174,35 @@ def test_sheared_differs_from_relaxed(configs, tmp_path):
     assert not np.array_equal(z["relaxed"], z["sheared"])
 
 
+RIGID = """plugin load ${{plugin}}
+read_restart {restart}
+reset_timestep 0
+comm_modify vel yes
+{model}
+compute coord bulk coord/mean
+thermo_style custom step c_coord
+thermo_modify format float %.17g
+thermo 100
+# a rigid translation keeps every contact while atoms cross the periodic boundary and migrate between ranks
+fix translate all move linear 1.0 0.0 0.0
+run 300
+run 0
+run 200
+"""
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_counts_stay_valid_across_runs(configs, tmp_path, nprocs):
+    """Regression: a neighbour list built at the end of one run must not be reused, in the old atom order, at
+    the setup of the next (stock contact/atom, on an occasional list, reports 4.3 and 3.4 instead of 5.6
+    there on this configuration)."""
+    out = run_script(RIGID.format(restart=configs["sheared"], model=model_script()), tmp_path, nprocs=nprocs,
+                     timeout=120).stdout
+    values = [row["c_coord"] for row in thermo_rows(out)]
+    assert len(values) >= 8
+    assert all(v == values[0] for v in values), values
+
+
 # ---- errors ------------------------------------------------------------------------------------------------
 
 def test_error_no_pair_style(tmp_path):
@@ -182,6 +211,16 @@ thermo_style custom step c_coord
 run 0
 """
     expect_error(script, tmp_path, ["Compute coord/mean requires a pair style"])
+
+
+def test_error_pair_without_radius_sized_list(tmp_path):
+    script = lattice_script(4, 4) + """pair_style soft 1.0e-3
+pair_coeff * * 1.0
+compute coord bulk coord/mean
+thermo_style custom step c_coord
+run 0
+"""
+    expect_error(script, tmp_path, ["Compute coord/mean requires a pair style with a radius-sized neighbor list"])
 
 
 @pytest.mark.parametrize("nprocs", [1, 2])
