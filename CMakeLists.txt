@@ -34,11 +34,18 @@ add_library(dislocationplugin MODULE
   lammps_plugin/fix_dislocation_lattice.cpp
   lammps_plugin/fix_stress_wall_store.cpp
   lammps_plugin/compute_coord_mean.cpp
-  lammps_plugin/compute_stress_wall.cpp)
+  lammps_plugin/compute_stress_wall.cpp
+  lammps_plugin/pair_granular_hmt.cpp)
 target_include_directories(dislocationplugin PRIVATE "${LAMMPS_SOURCE_DIR}/src")
 target_compile_definitions(dislocationplugin PRIVATE LAMMPS_${_sizes})
 target_link_libraries(dislocationplugin PRIVATE MPI::MPI_CXX)
 target_compile_options(dislocationplugin PRIVATE -Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # sqrt without errno and no FP traps let the pair granular/hmt contact kernel vectorise; none of
+  # these changes a value (no reassociation, no FMA contraction: results stay bitwise equal to stock)
+  set_source_files_properties(lammps_plugin/pair_granular_hmt.cpp PROPERTIES
+                              COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+endif()
 set_target_properties(dislocationplugin PROPERTIES PREFIX "" SUFFIX ".so")
 if(ENABLE_SANITIZERS)
   target_compile_options(dislocationplugin PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -3,10 +3,13 @@
 #include "lammpsplugin.h"
 #include "version.h"
 
+#include <cstring>
+
 #include "compute_coord_mean.h"
 #include "compute_stress_wall.h"
 #include "fix_dislocation_lattice.h"
 #include "fix_stress_wall_store.h"
+#include "pair_granular_hmt.h"
 
 using namespace LAMMPS_NS;
 
@@ -14,6 +17,10 @@ namespace {
 template <class T> Fix *fix_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new T(lmp, argc, argv);
+}
+template <class T> Pair *pair_creator(LAMMPS *lmp)
+{
+  return new T(lmp);
 }
 template <class T> Compute *compute_creator(LAMMPS *lmp, int argc, char **argv)
 {
@@ -29,7 +36,10 @@ void add(lammpsplugin_regfunc reg, void *lmp, void *handle, const char *style, c
   plugin.name = name;
   plugin.info = info;
   plugin.author = "lammps-dislocation-glide project";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) creator;
+  if (strcmp(style, "pair") == 0)
+    plugin.creator.v1 = (lammpsplugin_factory1 *) creator;    // pair styles: constructor(lmp) only
+  else
+    plugin.creator.v2 = (lammpsplugin_factory2 *) creator;
   plugin.handle = handle;
   (*reg)(&plugin, lmp);
 }
@@ -46,4 +56,6 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       (void *) &compute_creator<ComputeCoordMean>);
   add(reg, lmp, handle, "compute", "stress/wall", "shear and normal stress on two wall groups",
       (void *) &compute_creator<ComputeStressWall>);
+  add(reg, lmp, handle, "pair", "granular/hmt", "Hertz-Mindlin-Tsuji-Coulomb granular contacts, one material, 2d",
+      (void *) &pair_creator<PairGranularHMT>);
 }

@@ -38,6 +38,7 @@ BAD = [
     ("d", "-1e-3", "deck variable d = -1e-3 must be > 0"),
     ("rho", "0", "deck variable rho = 0 must be > 0"),
     ("plugin", "/nonexistent/plugin.so", "/nonexistent/plugin.so"),
+    ("pair", "hertz", "deck variable pair = hertz must be granular or granular/hmt"),
 ]
 
 

@@ -1,0 +1,127 @@
+#!/usr/bin/python3
+"""Benchmark: stock pair granular vs the plugin's pair granular/hmt on the paper-size crystal.
+
+    /usr/bin/python3 benchmarks/pair_hmt.py [--steps 2000] [--pre-steps 5000] [--repeats 3] [--nprocs 1 2]
+
+The paper's system (Nx = 150, Ny = 60: 9030 particles, alpha = 0.93, mu = 0.1) is built and pre-relaxed by
+the main deck (inputs/in.dislocation.lmp, `--pre-steps` relaxation steps) so that the contact network and
+its history exist; its final.restart is the common start. Each measurement reads that restart, sets the
+pair style (same material: E = 1e6, e = 0.6, nu = 0.45, mu = 0.1, as the deck) and continues the
+relaxation protocol (bulk nve/sphere, top wall rigid in x and fixed in y, bottom wall fixed, enforce2d)
+for `--steps` steps. Reported from LAMMPS' own timing breakdown: the Pair section (average over ranks)
+and the loop time, as atom-steps/s = atoms * steps / time ("Pair: atom-steps/s" uses the Pair time). The
+best (smallest Pair time) of `--repeats` interleaved runs is kept, and the Pair CPU time (wall time times
+the %CPU of `timer full`) is shown too: on a shared machine the wall times include waiting for a core.
+Results also go to OUTDIR/results.json (default runs/bench_pair_hmt).
+Runs as root add --allow-run-as-root to mpirun.
+"""
+import argparse
+import json
+import os
+import re
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis.lammps_run import ROOT, run_case, run_script  # noqa: E402
+
+MATERIAL = dict(E=1.0e6, e=0.6, nu=0.45, mu=0.1)
+PAIR_LINES = {
+    "granular": "pair_style granular\n"
+                "pair_coeff * * hertz/material ${E} ${e} ${nu} tangential mindlin NULL 1.0 ${mu} damping tsuji",
+    "granular/hmt": "pair_style granular/hmt\npair_coeff * * ${E} ${e} ${nu} ${mu}",
+}
+# continuation of inputs/include/relax.lmp from the restart
+SCRIPT = """plugin load ${plugin}
+read_restart ${restart}
+comm_modify vel yes
+%s
+timestep 8.9e-6
+neighbor 1.0e-4 bin
+neigh_modify delay 0 every 1 check yes
+velocity top set 0.0 0.0 0.0
+fix move_bulk bulk nve/sphere
+fix move_top top nve
+fix top_rigid_x top aveforce 0.0 NULL NULL
+fix top_fixed_y top setforce NULL 0.0 NULL
+fix plane all enforce2d
+thermo ${steps}
+timer full
+run ${steps}
+"""
+
+LOOP_RE = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+# "timer full" breakdown: Section | min time | avg time | max time | %varavg | %CPU | %total
+PAIR_RE = re.compile(r"^Pair\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|", re.M)
+
+
+def parse_timing(log_text):
+    loop = LOOP_RE.findall(log_text)[-1]
+    pair = PAIR_RE.findall(log_text)[-1]
+    return dict(loop_s=float(loop[0]), nprocs=int(loop[1]), steps=int(loop[2]), atoms=int(loop[3]),
+                pair_min_s=float(pair[0]), pair_avg_s=float(pair[1]), pair_max_s=float(pair[2]),
+                pair_cpu_percent=float(pair[4]), pair_cpu_s=float(pair[1]) * float(pair[4]) / 100.0)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--steps", type=int, default=2000, help="timed relaxation steps per run")
+    ap.add_argument("--pre-steps", type=int, default=5000, help="pre-relaxation steps (deck, stock pair)")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--nprocs", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--Nx", type=int, default=150)
+    ap.add_argument("--Ny", type=int, default=60)
+    ap.add_argument("--outdir", default=str(ROOT / "runs" / "bench_pair_hmt"))
+    args = ap.parse_args()
+
+    out = Path(args.outdir).resolve()
+    pre = out / "pre"
+    restart = pre / "final.restart"
+    print(f"[bench] pre-relaxing Nx={args.Nx} Ny={args.Ny} for {args.pre_steps} steps (stock pair) -> {pre}")
+    # strain 1e-9: the deck's shear stage is a single step, then it writes final.restart
+    run_case(pre, Nx=args.Nx, Ny=args.Ny, relax_steps=args.pre_steps, strain=1e-9, out_every=args.pre_steps,
+             snap_strain=1.0, pair="granular", **MATERIAL)
+
+    load_before = os.getloadavg()
+    best = {}
+    for rep in range(args.repeats):    # interleaved, so both styles sample the same machine load
+        for nprocs in args.nprocs:
+            for pair in ("granular", "granular/hmt"):
+                wd = out / f"{pair.replace('/', '_')}_np{nprocs}_r{rep}"
+                run_script(SCRIPT % PAIR_LINES[pair], wd, nprocs=nprocs,
+                           variables=dict(restart=restart, steps=args.steps, **MATERIAL))
+                t = parse_timing((wd / "log.lammps").read_text())
+                print(f"[bench] run {rep} np={nprocs} {pair:13s} Pair {t['pair_avg_s']:.3f} s wall "
+                      f"({t['pair_cpu_percent']:.0f} % CPU), loop {t['loop_s']:.3f} s")
+                key = (nprocs, pair)
+                if key not in best or t["pair_avg_s"] < best[key]["pair_avg_s"]:
+                    best[key] = t
+    load_after = os.getloadavg()
+
+    results = []
+    for (nprocs, pair), r in sorted(best.items()):
+        r.update(pair=pair, repeats=args.repeats,
+                 pair_atom_steps_per_s=r["atoms"] * r["steps"] / r["pair_avg_s"],
+                 loop_atom_steps_per_s=r["atoms"] * r["steps"] / r["loop_s"])
+        results.append(r)
+
+    print(f"\n{args.steps} relaxation steps, {results[0]['atoms']} atoms, best (smallest Pair time) of "
+          f"{args.repeats}; load average {load_before[0]:.1f} before, {load_after[0]:.1f} after "
+          f"({os.cpu_count()} CPUs)")
+    print(f"{'ranks':>5} {'pair style':>13} {'Pair [s]':>9} {'Pair CPU [s]':>12} {'Loop [s]':>9} "
+          f"{'atom-steps/s':>13} {'Pair: atom-steps/s':>19} {'Pair speedup':>12} {'(CPU)':>6}")
+    for r in results:
+        base = best[(r["nprocs"], "granular")]
+        print(f"{r['nprocs']:>5} {r['pair']:>13} {r['pair_avg_s']:>9.3f} {r['pair_cpu_s']:>12.3f} "
+              f"{r['loop_s']:>9.3f} {r['loop_atom_steps_per_s']:>13.3e} {r['pair_atom_steps_per_s']:>19.3e} "
+              f"{base['pair_avg_s'] / r['pair_avg_s']:>11.2f}x {base['pair_cpu_s'] / r['pair_cpu_s']:>5.2f}x")
+    meta = dict(date=time.strftime("%Y-%m-%d %H:%M:%S"), steps=args.steps, pre_steps=args.pre_steps,
+                Nx=args.Nx, Ny=args.Ny, repeats=args.repeats, loadavg_before=load_before,
+                loadavg_after=load_after, cpus=os.cpu_count(), results=results)
+    (out / "results.json").write_text(json.dumps(meta, indent=1))
+    print(f"[bench] results in {out / 'results.json'}")
+
+
+if __name__ == "__main__":
+    main()

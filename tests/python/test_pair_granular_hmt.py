@@ -1,0 +1,428 @@
+"""pair granular/hmt (plugin) against stock pair granular with the deck's model
+(hertz/material E e nu tangential mindlin NULL 1.0 mu damping tsuji), docs/pair_granular_hmt.md.
+
+Configurations: final.restart of three short deck runs (inputs/in.dislocation.lmp, stock pair, Nx = 30,
+Ny = 12: 366 particles, 6000 relaxation steps, shear rate 0.1/s):
+  relaxed  alpha 0.93, mu 0.1, one shear step after the relaxation (no contact at the Coulomb limit)
+  glide    alpha 0.93, mu 0.1, strain 0.055, past the stress maximum (gamma ~ 0.041): 11 % of the
+           contacts at the Coulomb limit
+  broken   alpha 0.99, mu 0.8, strain 0.04, past the stress peak, contacts lost (Z from 5.81 to 5.60),
+           2 % of the contacts at the limit
+Each check reads such a restart (with its contact history: granular/hmt keeps its history under stock's
+fix ID with stock's layout, so it takes stock's history over), sets the pair style and continues the shear
+protocol. Forces and torques are compared per atom relative to the largest magnitude, positions relative
+to d. Asserted: the issue's 1e-12; observed when written (GCC 12, x86-64, AVX2 and baseline kernels):
+every comparison bitwise identical, on 1 and 2 ranks, after 2000 steps and across write/read_restart.
+"""
+import math
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+from analysis.lammps_run import run_case, run_script
+
+NX, NY, D, RATE = 30, 12, 1.0e-3, 0.1
+MATERIAL = dict(E=1.0e6, e=0.6, nu=0.45)
+CASES = {
+    "relaxed": dict(alpha=0.93, mu=0.1, strain=1.0e-9),
+    "glide": dict(alpha=0.93, mu=0.1, strain=0.055),
+    "broken": dict(alpha=0.99, mu=0.8, strain=0.04),
+}
+DECK = dict(Nx=NX, Ny=NY, relax_steps=6000, rate=RATE, out_every=1000, snap_strain=1.0, **MATERIAL)
+
+PAIR_LINES = {
+    "granular": "pair_style granular\n"
+                "pair_coeff * * hertz/material ${E} ${e} ${nu} tangential mindlin NULL 1.0 ${mu} damping tsuji",
+    "granular/hmt": "pair_style granular/hmt\npair_coeff * * ${E} ${e} ${nu} ${mu}",
+}
+DUMP = "write_dump all custom {name} id x y vx vy omegaz fx fy tqz modify format float %.17g sort id"
+
+# Continue the deck's shear stage from a restart: same fix IDs as inputs/include/shear.lmp, so fix move
+# takes its origin back from the restart. The pair style is set again: stock pair granular does not
+# restore its global cutoff from a restart (it comes back as 0, no ghost atoms), and for granular/hmt
+# this is the switch from the stock pair the restart holds.
+CONTINUE = """plugin load ${{plugin}}
+read_restart {restart}
+comm_modify vel yes
+{newton}
+{pair}
+{before}
+timestep 8.9e-6
+neighbor 1.0e-4 bin
+neigh_modify delay 0 every 1 check yes
+fix move_bulk bulk nve/sphere
+fix shear_top top move linear ${{vw}} 0.0 0.0
+fix plane all enforce2d
+thermo 1000
+run 0
+{dump0}
+run 1
+{dump1}
+run {steps}
+{dump2}
+"""
+
+
+def both(*calls):
+    """Run the callables (independent LAMMPS runs) two at a time; their results in order."""
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return [f.result() for f in [pool.submit(c) for c in calls]]
+
+
+def wall_velocity(alpha):
+    return RATE * math.sqrt(3.0) * (NY + 1) * alpha * D / 2.0
+
+
+def read_atoms(path):
+    """write_dump output -> dict column -> array, rows sorted by id."""
+    lines = path.read_text().splitlines()
+    n = int(lines[3])
+    cols = lines[8].split()[2:]
+    data = np.array([[float(v) for v in ln.split()] for ln in lines[9:9 + n]])
+    return {c: data[:, k] for k, c in enumerate(cols)}
+
+
+def continue_run(restart, case, pair, workdir, nprocs=1, steps=2000, newton="", before=""):
+    """Forces after setup (run 0), after 1 step and after 1 + steps steps, from one LAMMPS run."""
+    script = CONTINUE.format(restart=restart, pair=PAIR_LINES[pair], newton=newton, before=before,
+                             steps=steps, dump0=DUMP.format(name="f0.dump"), dump1=DUMP.format(name="f1.dump"),
+                             dump2=DUMP.format(name="f2.dump"))
+    run_script(script, workdir, nprocs=nprocs, timeout=300,
+               variables=dict(vw=wall_velocity(CASES[case]["alpha"]), mu=CASES[case]["mu"], **MATERIAL))
+    return [read_atoms(workdir / f"f{k}.dump") for k in range(3)]
+
+
+def max_rel(a, b, keys):
+    """max over atoms of |a - b| / max over atoms of |a| for the vector made of `keys`."""
+    va = np.stack([a[k] for k in keys], axis=1)
+    vb = np.stack([b[k] for k in keys], axis=1)
+    return float(np.max(np.linalg.norm(va - vb, axis=1)) / np.max(np.linalg.norm(va, axis=1)))
+
+
+def assert_same_state(a, b, tol=1e-12, what=""):
+    """Forces, torques (relative to their largest magnitude), positions (relative to d) agree."""
+    assert np.array_equal(a["id"], b["id"])
+    df = max_rel(a, b, ("fx", "fy"))
+    dt = max_rel(a, b, ("tqz",))
+    dx = float(np.max(np.abs(np.stack([a["x"] - b["x"], a["y"] - b["y"]])))) / D
+    assert df <= tol and dt <= tol and dx <= tol, (what, df, dt, dx)
+    return df, dt, dx
+
+
+@pytest.fixture(scope="module")
+def configs(tmp_path_factory):
+    base = tmp_path_factory.mktemp("hmt_cases")
+    both(*[lambda name=name, kw=kw: run_case(base / name, pair="granular", **DECK, **kw)
+           for name, kw in CASES.items()])
+    return base
+
+
+# ---- forces, torques and short trajectories on the three configurations, 1 and 2 ranks ------------------
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+@pytest.mark.parametrize("case", list(CASES))
+def test_forces_and_trajectory_equal_stock(configs, case, nprocs, tmp_path):
+    restart = configs / case / "final.restart"
+    stock, hmt = both(lambda: continue_run(restart, case, "granular", tmp_path / "stock", nprocs),
+                      lambda: continue_run(restart, case, "granular/hmt", tmp_path / "hmt", nprocs))
+    # setup forces (history read from the restart, not advanced), first step (history advanced), 2001 steps
+    for k, what in enumerate(("setup", "1 step", "2001 steps")):
+        assert_same_state(stock[k], hmt[k], 1e-12, f"{case} np={nprocs} {what}")
+    # observed: the same bits (the arithmetic is stock's, in stock's order)
+    for k in range(3):
+        for col in stock[k]:
+            assert np.array_equal(stock[k][col], hmt[k][col]), (case, nprocs, k, col)
+    # the comparison is not vacuous: the configuration is loaded and moves
+    assert np.max(np.hypot(stock[0]["fx"], stock[0]["fy"])) > 0.0
+    assert np.max(np.abs(stock[2]["x"] - stock[0]["x"])) > 1e-6 * D
+
+
+# ---- code paths the deck does not take --------------------------------------------------------------------
+
+VARIANTS = {
+    # unequal radii and masses (the general R*, m* path): 40 bulk particles 0.3 % larger
+    "polydisperse": dict(nprocs=1, newton="", before="group grown id 60:140:2\n"
+                         "set group grown diameter 1.003e-3\nset group grown mass 5.3e-7"),
+    # newton off: pairs across the sub-domain boundary computed on both ranks
+    "newton_off": dict(nprocs=2, newton="newton off on", before=""),
+    # the baseline (SSE2 / non-x86) contact kernel instead of the AVX2 one
+    "base_kernel": dict(nprocs=1, newton="", before="", env="base"),
+}
+
+
+@pytest.mark.parametrize("variant", list(VARIANTS))
+def test_other_code_paths_equal_stock(configs, variant, tmp_path, monkeypatch):
+    v = dict(VARIANTS[variant])
+    if "env" in v:
+        monkeypatch.setenv("PAIR_GRANULAR_HMT_KERNEL", v.pop("env"))
+    restart = configs / "glide" / "final.restart"
+    stock, hmt = both(lambda: continue_run(restart, "glide", "granular", tmp_path / "stock", steps=500, **v),
+                      lambda: continue_run(restart, "glide", "granular/hmt", tmp_path / "hmt", steps=500, **v))
+    for k in range(3):
+        assert_same_state(stock[k], hmt[k], 1e-12, f"{variant} {k}")
+    if variant == "base_kernel":
+        log = (tmp_path / "hmt" / "log.lammps").read_text()
+        assert "Pair granular/hmt: baseline contact kernel" in log
+
+
+# Particles rattling in cages: a crystal at alpha = 1 with the bulk shrunk to 0.97 d and random
+# velocities, a skin of half a diameter. Contacts open and close again between neighbor-list builds, with
+# tangential history each time (mu = 0.5): the reset of the history on opening is exercised (the deck
+# configurations above do not exercise it: a pair style that keeps the history of an opened contact
+# passes them).
+RATTLE = """plugin load ${{plugin}}
+units si
+dimension 2
+atom_style sphere
+boundary p f p
+comm_modify vel yes
+newton on
+region box block 0.0 $(16*1e-3:%.17g) 0.0 $(sqrt(3.0)*13*1e-3/2.0:%.17g) -1e-3 1e-3
+create_box 3 box
+fix lattice all dislocation/lattice 16 12 1.0 1e-3 1000.0 dislocation no types 1 2 3
+group bulk type 1
+set group bulk diameter 0.97e-3
+{pair}
+timestep 8.9e-6
+neighbor 5e-4 bin
+neigh_modify delay 0 every 1 check yes
+velocity bulk create 1e15 4928459 dist gaussian
+fix move_bulk bulk nve/sphere
+fix plane all enforce2d
+run 3000
+""" + DUMP.format(name="end.dump")
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_contacts_that_open_and_close_equal_stock(nprocs, tmp_path):
+    variables = dict(mu=0.5, **MATERIAL)
+    stock, hmt = both(*[lambda pair=pair: run_script(RATTLE.format(pair=PAIR_LINES[pair]),
+                                                     tmp_path / pair.replace("/", "_"), nprocs=nprocs,
+                                                     variables=variables, timeout=300)
+                        for pair in ("granular", "granular/hmt")])
+    a, b = (read_atoms(tmp_path / tag / "end.dump") for tag in ("granular", "granular_hmt"))
+    assert_same_state(a, b, 1e-12, f"rattle np={nprocs}")
+    assert np.max(np.hypot(a["fx"], a["fy"])) > 0.0
+
+
+# ---- the deck with -var pair granular/hmt: the shear series and the yield stress -------------------------
+
+def test_deck_yield_stress_equals_stock(configs, tmp_path):
+    run_case(tmp_path / "hmt", pair="granular/hmt", **DECK, **CASES["glide"])
+    stock = np.genfromtxt(configs / "glide" / "shear.csv", delimiter=",", names=True)
+    hmt = np.genfromtxt(tmp_path / "hmt" / "shear.csv", delimiter=",", names=True)
+    assert len(stock) == len(hmt) > 50
+    s_stock = 0.5 * (stock["sxy_top"] + stock["sxy_bot"])
+    s_hmt = 0.5 * (hmt["sxy_top"] + hmt["sxy_bot"])
+    # sigma*_xy proxy: the maximum of the mean wall shear stress (this case passes its stress maximum at
+    # gamma ~ 0.04 and then glides down slowly); the issue asks for 0.1 %
+    peak = int(np.argmax(s_stock))
+    assert 0 < peak < len(s_stock) - 5
+    assert abs(s_hmt.max() - s_stock.max()) <= 1e-3 * s_stock.max()
+    try:
+        from analysis.yield_point import find_yield
+    except ImportError:
+        find_yield = None
+    if find_yield is not None:
+        y_stock = find_yield(stock["gamma"], s_stock)
+        y_hmt = find_yield(hmt["gamma"], s_hmt)
+        assert (y_stock is None) == (y_hmt is None)
+        if y_stock is not None:
+            assert abs(y_hmt.sxy - y_stock.sxy) <= 1e-3 * abs(y_stock.sxy)
+    # observed: the series (printed with 10 digits) are identical
+    for col in ("sxy_top", "syy_top", "sxy_bot", "syy_bot", "Zbar", "ke"):
+        np.testing.assert_array_equal(hmt[col], stock[col])
+
+
+# ---- restart: a run split by write_restart/read_restart ---------------------------------------------------
+
+SPLIT_FIRST = """plugin load ${{plugin}}
+read_restart {restart}
+comm_modify vel yes
+{pair}
+timestep 8.9e-6
+neighbor 1.0e-4 bin
+neigh_modify delay 0 every 1 check yes
+fix move_bulk bulk nve/sphere
+fix shear_top top move linear ${{vw}} 0.0 0.0
+fix plane all enforce2d
+run {n1}
+write_restart mid.restart
+write_data mid.data nocoeff
+{rest}
+"""
+# second half in a new process; {pair} empty: the pair style and its coefficients come from the restart
+SPLIT_SECOND = """plugin load ${{plugin}}
+{read}
+comm_modify vel yes
+{pair}
+timestep 8.9e-6
+neighbor 1.0e-4 bin
+neigh_modify delay 0 every 1 check yes
+fix move_bulk bulk nve/sphere
+fix shear_top top move linear ${{vw}} 0.0 0.0
+fix plane all enforce2d
+run 0
+{dump0}
+run {n2}
+{dump1}
+"""
+READ_DATA = """units si
+dimension 2
+atom_style sphere
+boundary p f p
+newton on
+read_data {data}
+group bulk type 1
+group top type 3"""
+
+
+def test_restart_continues_like_unbroken_run(configs, tmp_path):
+    restart = configs / "glide" / "final.restart"
+    n1, n2, nprocs = 600, 600, 2
+    variables = dict(vw=wall_velocity(0.93), mu=0.1, **MATERIAL)
+    final = {}
+
+    def chain(pair):
+        tag = pair.replace("/", "_")
+        unbroken = tmp_path / f"{tag}_unbroken"
+        run_script(SPLIT_FIRST.format(restart=restart, pair=PAIR_LINES[pair], n1=n1,
+                                      rest=f"run {n2}\n" + DUMP.format(name="end.dump")),
+                   unbroken, nprocs=nprocs, variables=variables, timeout=300)
+        first = tmp_path / f"{tag}_first"
+        run_script(SPLIT_FIRST.format(restart=restart, pair=PAIR_LINES[pair], n1=n1, rest=""), first,
+                   nprocs=nprocs, variables=variables, timeout=300)
+        # stock: the pair style must be set again (its cutoff is not in the restart); granular/hmt: both ways
+        seconds = {"set": PAIR_LINES[pair]}
+        if pair == "granular/hmt":
+            seconds["from_restart"] = ""
+        for how, lines in seconds.items():
+            second = tmp_path / f"{tag}_second_{how}"
+            run_script(SPLIT_SECOND.format(read=f"read_restart {first / 'mid.restart'}", pair=lines, n2=n2,
+                                           dump0=DUMP.format(name="f0.dump"), dump1=DUMP.format(name="end.dump")),
+                       second, nprocs=nprocs, variables=variables, timeout=300)
+            final[(pair, how)] = [read_atoms(second / "f0.dump"), read_atoms(second / "end.dump")]
+            log = (second / "log.lammps").read_text()
+            assert "fix style: NEIGH_HISTORY, fix ID: NEIGH_HISTORY_GRANULAR" in log    # history read back
+        final[(pair, "unbroken")] = read_atoms(unbroken / "end.dump")
+
+    both(lambda: chain("granular"), lambda: chain("granular/hmt"))
+
+    stock_split = final[("granular", "set")]
+    for how in ("set", "from_restart"):
+        hmt_split = final[("granular/hmt", how)]
+        # the resumed run is stock's resumed run: setup forces (with the restored history) and the end state
+        assert_same_state(stock_split[0], hmt_split[0], 1e-12, f"resume {how} setup")
+        assert_same_state(stock_split[1], hmt_split[1], 1e-12, f"resume {how} end")
+    # split vs unbroken: the restarted run's setup evaluates forces with full-step velocities (and rebuilds
+    # the neighbor list), so a split run is not bitwise the unbroken one, for stock as well; the deviation
+    # of granular/hmt is stock's own (observed: identical), and small
+    def deviation(a, b):    # largest displacement difference, in diameters
+        return float(np.max(np.hypot(a["x"] - b["x"], a["y"] - b["y"]))) / D
+
+    dev_stock = deviation(final[("granular", "unbroken")], stock_split[1])
+    dev_hmt = deviation(final[("granular/hmt", "unbroken")], final[("granular/hmt", "from_restart")][1])
+    assert dev_hmt <= dev_stock * (1 + 1e-9) + 1e-16, (dev_hmt, dev_stock)
+    assert dev_stock < 1e-10    # observed 2.4e-14 d after 600 + 600 steps on 2 ranks
+
+    # the history matters here: restarting from a data file (no contact history) changes the setup forces
+    nohist = tmp_path / "hmt_no_history"
+    run_script(SPLIT_SECOND.format(read=READ_DATA.format(data=tmp_path / "granular_hmt_first" / "mid.data"),
+                                   pair=PAIR_LINES["granular/hmt"], n2=1, dump0=DUMP.format(name="f0.dump"),
+                                   dump1=""), nohist, nprocs=1, variables=variables, timeout=300)
+    lost = max_rel(stock_split[0], read_atoms(nohist / "f0.dump"), ("fx", "fy"))
+    assert lost > 1e-2, lost    # observed 0.16
+
+
+# ---- what granular/hmt refuses -----------------------------------------------------------------------------
+
+LATTICE = """plugin load ${{plugin}}
+units si
+dimension 2
+atom_style {atom_style}
+boundary p f p
+comm_modify vel {vel}
+newton on
+region box block 0.0 $(8*0.93e-3:%.17g) 0.0 $(sqrt(3.0)*7*0.93e-3/2.0:%.17g) -1e-3 1e-3
+create_box 3 box
+fix lattice all dislocation/lattice 8 6 0.93 1e-3 1000.0 types 1 2 3
+"""
+RUN = """fix nve all nve/sphere
+fix plane all enforce2d
+run 0
+"""
+GOOD_PAIR = "pair_style granular/hmt\npair_coeff * * 1e6 0.6 0.45 0.1\n"
+REFUSED = {
+    "per_type_coeff": ("pair_style granular/hmt\npair_coeff 1 1 1e6 0.6 0.45 0.1\n", "one material"),
+    "stock_syntax": ("pair_style granular/hmt\npair_coeff * * hertz/material 1e6 0.6 0.45 tangential mindlin "
+                     "NULL 1.0 0.1 damping tsuji\n", "expected 'pair_coeff * * E e nu mu'"),
+    "style_args": ("pair_style granular/hmt 0.002\n", "takes no arguments"),
+    "bad_e": ("pair_style granular/hmt\npair_coeff * * 1e6 1.5 0.45 0.1\n", "restitution"),
+    "no_ghost_velocity": (GOOD_PAIR + "comm_modify vel no\n", "comm_modify vel yes"),
+    "hybrid": ("pair_style hybrid granular/hmt\npair_coeff * * granular/hmt 1e6 0.6 0.45 0.1\n", "pair hybrid"),
+    "freeze": (GOOD_PAIR + "group bottom type 2\nfix frozen bottom freeze\n", "fix freeze"),
+    # checked at every run's setup, before fix enforce2d would zero it
+    "out_of_plane": (GOOD_PAIR + "set atom 10 omega 1.0 0.0 0.0\n", "planar"),
+}
+
+
+def expect_lmp_error(script, workdir, message):
+    proc = run_script(script, workdir, check=False, timeout=120)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 1 and "ERROR" in out and message in out, out[-2500:]
+
+
+@pytest.mark.parametrize("name", list(REFUSED))
+def test_refuses_what_it_does_not_model(name, tmp_path):
+    lines, message = REFUSED[name]
+    expect_lmp_error(LATTICE.format(atom_style="sphere", vel="yes") + lines + RUN, tmp_path, message)
+
+
+def test_refuses_3d_and_atoms_without_radius(tmp_path):
+    three_d = """plugin load ${plugin}
+units si
+dimension 3
+atom_style sphere
+comm_modify vel yes
+region box block 0 0.01 0 0.01 0 0.01
+create_box 1 box
+create_atoms 1 single 0.005 0.005 0.005
+""" + GOOD_PAIR + "fix nve all nve/sphere\nrun 0\n"
+    expect_lmp_error(three_d, tmp_path / "3d", "requires dimension 2")
+    atomic = """plugin load ${plugin}
+units si
+dimension 2
+atom_style atomic
+comm_modify vel yes
+region box block 0 0.01 0 0.01 -0.001 0.001
+create_box 1 box
+create_atoms 1 single 0.005 0.005 0.0
+mass 1 1e-6
+""" + GOOD_PAIR + "fix nve all nve\nrun 0\n"
+    expect_lmp_error(atomic, tmp_path / "atomic", "requires atom attributes radius")
+
+
+def test_refuses_restart_history_of_another_stock_model(tmp_path):
+    # stock mindlin_rescale keeps 4 values per contact: taking it over would misplace every value
+    write = LATTICE.format(atom_style="sphere", vel="yes") + """pair_style granular
+pair_coeff * * hertz/material 1e6 0.6 0.45 tangential mindlin_rescale NULL 1.0 0.1 damping tsuji
+timestep 8.9e-6
+group bulk type 1
+fix nve bulk nve/sphere
+fix plane all enforce2d
+run 50
+write_restart other.restart
+"""
+    read = """plugin load ${{plugin}}
+read_restart {restart}
+comm_modify vel yes
+""" + GOOD_PAIR + RUN
+    run_script(write, tmp_path / "rescale", timeout=120)
+    expect_lmp_error(read.format(restart=tmp_path / "rescale" / "other.restart"), tmp_path / "read",
+                     "does not hold 3 values per contact")
+    # the same with the deck's model (3 values per contact) is taken over
+    run_script(write.replace("mindlin_rescale", "mindlin"), tmp_path / "mindlin", timeout=120)
+    out = run_script(read.format(restart=tmp_path / "mindlin" / "other.restart"), tmp_path / "ok",
+                     timeout=120).stdout
+    assert "fix style: NEIGH_HISTORY, fix ID: NEIGH_HISTORY_GRANULAR" in out
