@@ -12,7 +12,11 @@ asan=$(gcc -print-file-name=libasan.so)
 ubsan=$(gcc -print-file-name=libubsan.so)
 [ -f "$asan" ] && [ -f "$ubsan" ] || { echo "FAIL: sanitizer runtimes not found ($asan, $ubsan)"; exit 1; }
 export LMP_PRELOAD="$asan:$ubsan"
-export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:halt_on_error=1
+# max_malloc_fill_size=0: ASan's 0xbe fill of new allocations is off, because stock LAMMPS 29Sep2021 reads
+# uninitialised memory when pair granular is taken from a restart file (valgrind: PairGranular::init_style;
+# under the fill, FixNeighHistory then asks for absurd page sizes). Bounds, use-after-free and UB checks stay.
+# Leak checks are off: LAMMPS and Open MPI keep allocations until exit.
+export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:halt_on_error=1:max_malloc_fill_size=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export DISLOCATION_PLUGIN="$build/dislocationplugin.so"
 cd "$PROJECT_ROOT"
