@@ -30,6 +30,7 @@ BAD = [
     ("shear_stop", "soon", "deck variable shear_stop = soon must be strain or yield"),
     ("yield_drop", "1.5", "deck variable yield_drop = 1.5 must lie in (0, 1)"),
     ("post_yield", "0", "deck variable post_yield = 0 must be > 0"),
+    ("yield_after", "-1", "deck variable yield_after = -1 must be >= 0"),
     ("Nx", "1", "Fix dislocation/lattice: Nx = 1 must be >= 2"),
     ("Nx", "2.5", "Expected integer parameter instead of '2.5'"),
     ("Ny", "7", "Fix dislocation/lattice: Ny = 7 must be even and >= 4"),

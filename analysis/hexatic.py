@@ -1,0 +1,78 @@
+"""Hexatic (six-fold bond-orientational) order psi6 of a dump frame.
+
+For a bulk particle i with geometric neighbours j (centre distance below r_cut, x periodic, y not):
+
+    psi6_i = (1/n_i) sum_j exp(6 i theta_ij),      theta_ij the angle of r_j - r_i to the x axis
+
+A particle in a perfect hexagonal lattice has |psi6_i| = 1; one at the dislocation core or in a disordered
+region less. Two frame averages over the bulk (type 1) particles:
+
+    local   = mean_i |psi6_i|       (local hexatic order; 1 for any perfect hexagonal patch, whatever its
+                                     orientation: a crystal that breaks into disordered regions loses it)
+    global_ = |mean_i psi6_i|        (orientational order of the whole crystal; also lost when it breaks
+                                     into grains rotated against each other)
+
+r_cut defaults to 1.2 a, a = L / (number of bottom-wall particles) the lattice spacing (analysis.core):
+between the first neighbour shell (a) and the second (sqrt(3) a = 1.73 a) of the hexagonal lattice, with
+room for the 1/Nx spacing mismatch of the upper crystal and for shear strain. Wall particles count as
+neighbours of the bulk but get no psi6 of their own. Particles with no neighbour get psi6 = 0.
+
+    from analysis.hexatic import psi6_frame, psi6_summary
+    per_particle = psi6_frame(frame)          # complex array over the bulk particles
+    psi6_summary(frame) -> {"local": ..., "global": ..., "n": ..., "r_cut": ...}
+"""
+import numpy as np
+
+from .core import BULK_TYPES, lattice_spacing
+
+
+def _neighbour_pairs(x, y, length, r_cut, chunk=512):
+    """(i, j, dx, dy) for all ordered pairs within r_cut, x minimum image over length (chunked, O(N^2))."""
+    n = len(x)
+    out_i, out_j, out_dx, out_dy = [], [], [], []
+    for start in range(0, n, chunk):
+        sl = slice(start, min(n, start + chunk))
+        dx = x[None, :] - x[sl, None]
+        dx -= length * np.rint(dx / length)
+        dy = y[None, :] - y[sl, None]
+        r2 = dx * dx + dy * dy
+        ii, jj = np.nonzero((r2 < r_cut * r_cut) & (r2 > 0.0))
+        out_i.append(ii + start)
+        out_j.append(jj)
+        out_dx.append(dx[ii, jj])
+        out_dy.append(dy[ii, jj])
+    return (np.concatenate(out_i), np.concatenate(out_j), np.concatenate(out_dx), np.concatenate(out_dy))
+
+
+def psi6_frame(frame, r_cut=None, bulk_types=BULK_TYPES, spacing=None):
+    """psi6_i (complex) of every bulk particle of a frame, in the frame's row order of those particles."""
+    c = frame["columns"]
+    xlo, xhi = (float(v) for v in frame["box"][0])
+    length = xhi - xlo
+    a = spacing if spacing is not None else lattice_spacing(frame)
+    if a is None:
+        raise ValueError("no bottom-wall particles to infer the lattice spacing: pass spacing=")
+    r_cut = 1.2 * a if r_cut is None else float(r_cut)
+    x = np.asarray(c["x"], float)
+    y = np.asarray(c["y"], float)
+    bulk = np.isin(c["type"], bulk_types)
+    i, j, dx, dy = _neighbour_pairs(x, y, length, r_cut)
+    keep = bulk[i]
+    i, dx, dy = i[keep], dx[keep], dy[keep]
+    phase = np.exp(6j * np.arctan2(dy, dx))
+    total = np.zeros(len(x), complex)
+    np.add.at(total, i, phase)
+    count = np.bincount(i, minlength=len(x))
+    psi = np.where(count > 0, total / np.maximum(count, 1), 0.0)
+    return psi[bulk]
+
+
+def psi6_summary(frame, r_cut=None, **kw):
+    """{'local': mean |psi6_i|, 'global': |mean psi6_i|, 'n': bulk particles, 'r_cut': used} of a frame."""
+    a = kw.get("spacing") or lattice_spacing(frame)
+    r = 1.2 * a if r_cut is None else float(r_cut)
+    psi = psi6_frame(frame, r_cut=r, **kw)
+    if len(psi) == 0:
+        return {"local": None, "global": None, "n": 0, "r_cut": r}
+    return {"local": float(np.mean(np.abs(psi))), "global": float(np.abs(np.mean(psi))), "n": int(len(psi)),
+            "r_cut": r}

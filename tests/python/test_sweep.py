@@ -1,0 +1,330 @@
+"""analysis.sweep: a tiny grid through LAMMPS partitions, kill-and-resume, atomic aggregation, the
+glide/breakage classifier on synthetic series, psi6, and the mu_c bisection with a mocked case runner."""
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from analysis import sweep  # noqa: E402
+from analysis.hexatic import psi6_summary  # noqa: E402
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def env():
+    return dict(os.environ, PYTHONPATH=str(ROOT), MPLBACKEND="Agg")
+
+
+def cli(*args, timeout=80):
+    return subprocess.run([sys.executable, "-m", "analysis.sweep", *map(str, args)], cwd=str(ROOT), env=env(),
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def read_csv(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tiny") / "sweep"
+    proc = cli("run", "--preset", "tiny", "--out", out, "--np", 2, "--partitions", 2)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return out, proc
+
+
+def test_tiny_preset_runs_and_aggregates(tiny):
+    out, proc = tiny
+    p = sweep.PRESETS["tiny"]
+    names = {sweep.case_name(a, m) for a in p["alphas"] for m in p["mus"]}
+    assert len(names) == 4
+    for n in names:
+        assert sweep.is_finished(out / n)
+        s = json.loads((out / n / "summary.json").read_text())
+        assert s["sweep"]["class"] in ("glide", "breakage", "no-yield")
+        assert s["parameters"]["Nx"] == 12 and s["parameters"]["Ny"] == 8
+    # the cases went through a 2x1 partition launch of one driver
+    cmd = (out / ".sweep" / "command.txt").read_text()
+    assert "-partition 2x1" in cmd and "driver.lmp" in cmd
+    assert (out / ".sweep" / "screen.partition.1").exists()
+    rows = read_csv(out / "results.csv")
+    assert sorted(r["case"] for r in rows) == sorted(names)
+    assert set(rows[0]) == set(sweep.CSV_COLUMNS)
+    for r in rows:
+        assert r["Nx"] == "12" and float(r["wall_time_s"]) > 0 and r["class"]
+    # Zbar recounted from a dump's positions and radii equals compute coord/mean's per-atom counts
+    from analysis.dump import last_frame
+    f = last_frame(out / sorted(names)[0] / "relaxed.dump")
+    bulk = f["columns"]["type"] == 1
+    assert sweep.geometric_zbar(f)[0] == pytest.approx(float(np.mean(f["columns"]["c_coord"][bulk])), abs=1e-12)
+    # a second run skips everything
+    before = {n: (out / n / "done.json").stat().st_mtime_ns for n in names}
+    again = cli("run", "--preset", "tiny", "--out", out, "--no-progress")
+    assert again.returncode == 0, again.stderr
+    assert "0 launch(es)" in again.stderr
+    assert before == {n: (out / n / "done.json").stat().st_mtime_ns for n in names}
+
+
+def test_figures_from_tiny(tiny):
+    out, _ = tiny
+    proc = cli("figures", "--out", out)
+    assert proc.returncode == 0, proc.stderr
+    pngs = [Path(x) for x in proc.stdout.split()]
+    assert any(p.name == "fig2b_zbar.png" for p in pngs)
+    for p in pngs:
+        assert p.read_bytes()[:8] == PNG_MAGIC
+
+
+def _lmp_pids_in(work):
+    """lmp processes whose working directory is this sweep's .sweep folder (the ones this test started)."""
+    pids = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            if os.readlink(d / "cwd") == str(work) and b"lmp" in (d / "cmdline").read_bytes():
+                pids.append(int(d.name))
+        except OSError:
+            continue
+    return pids
+
+
+def test_kill_mid_case_then_resume(tmp_path):
+    out = tmp_path / "sweep"
+    args = ["run", "--preset", "tiny", "--out", str(out), "--mus", "0.1", "0.3", "--set", "rate=0.1",
+            "--no-progress", "--keep-restarts"]
+    proc = subprocess.Popen([sys.executable, "-m", "analysis.sweep", *args], cwd=str(ROOT), env=env(),
+                            start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    t0 = time.time()
+    victim = None
+    while time.time() - t0 < 60 and victim is None:
+        for cdir in sorted(out.glob("a*_mu*")):
+            if (cdir / "done.json").exists():
+                continue
+            if list(cdir.glob("shear.*.restart")) or (cdir / "shear.csv").exists():
+                if any((c / "done.json").exists() for c in out.glob("a*_mu*")):
+                    victim = cdir
+                    break
+        time.sleep(0.02)
+    assert victim is not None, "no case got mid-shear with another finished within 60 s"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    # Open MPI puts its ranks in their own process group: stop the ones left over (by pid)
+    work = out / ".sweep"
+    for _ in range(50):
+        pids = _lmp_pids_in(work)
+        if not pids:
+            break
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        time.sleep(0.1)
+    assert not _lmp_pids_in(work)
+
+    had_restart = {c.name for c in out.glob("a*_mu*")
+                   if not (c / "done.json").exists() and list(c.glob("shear.*.restart"))}
+    finished = {c.name: (c / "done.json").stat().st_mtime_ns for c in out.glob("a*_mu*") if (c / "done.json").exists()}
+    unfinished = [c.name for c in out.glob("a*_mu*") if not (c / "done.json").exists()]
+    assert finished and unfinished
+    # aggregating now lists the finished cases only
+    path, rows = sweep.aggregate(out)
+    assert sorted(r["case"] for r in read_csv(path)) == sorted(finished)
+
+    resumed = cli("run", *args[1:], timeout=85)
+    assert resumed.returncode == 0, resumed.stderr
+    assert {n: (out / n / "done.json").stat().st_mtime_ns for n in finished} == finished   # untouched
+    for n in had_restart:   # an interrupted case with a restart file continued from it
+        assert f"{n}: resuming from shear." in resumed.stderr, resumed.stderr
+    for n in set(unfinished) - had_restart:
+        assert f"{n}: resuming" not in resumed.stderr
+    all_cases = {sweep.case_name(a, m) for a in (0.93, 0.97) for m in (0.1, 0.3)}
+    for n in all_cases:
+        assert sweep.is_finished(out / n), n
+    rows = read_csv(out / "results.csv")
+    assert sorted(r["case"] for r in rows) == sorted(all_cases)          # every case exactly once
+    from analysis.series import read_series
+    for n in had_restart:
+        # a resumed case's series is whole: one row per step, strain up to the end
+        s = read_series(out / n / "shear.csv")
+        assert np.all(np.diff(s["step"]) > 0)
+        final = json.loads((out / n / "done.json").read_text())["final_strain"]
+        assert s["gamma"][-1] == pytest.approx(final, rel=1e-6)
+        assert s["step"][0] == 0 and np.all(np.diff(s["step"]) <= 250 + 1)
+
+
+def test_no_row_without_done_json(tmp_path, tiny):
+    out, _ = tiny
+    import shutil
+    copy = tmp_path / "sweep"
+    shutil.copytree(out, copy, ignore=shutil.ignore_patterns(".sweep"))
+    victim = sorted(copy.glob("a*_mu*"))[0]
+    (victim / "done.json").unlink()
+    _, rows = sweep.aggregate(copy)
+    assert victim.name not in [r["case"] for r in rows]
+    assert len(rows) == 3
+
+
+def test_csv_write_is_atomic(tmp_path, tiny, monkeypatch):
+    out, _ = tiny
+    path, rows = sweep.aggregate(out, tmp_path / "results.csv")
+    good = path.read_text()
+    # a crash in the middle of the write leaves the previous file whole and no temporary file
+    real_fsync = os.fsync
+
+    def boom(fd):
+        raise OSError("disk went away")
+    monkeypatch.setattr(os, "fsync", boom)
+    with pytest.raises(OSError):
+        sweep.aggregate(out, path)
+    monkeypatch.setattr(os, "fsync", real_fsync)
+    assert path.read_text() == good
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".results.csv")]
+    # a reader polling during repeated writes only ever sees complete files
+    seen, stop = [], threading.Event()
+
+    def reader():
+        while not stop.is_set():
+            seen.append(path.read_text())
+    t = threading.Thread(target=reader)
+    t.start()
+    for _ in range(20):
+        sweep.aggregate(out, path)
+    stop.set()
+    t.join()
+    assert seen and all(text == good for text in seen)
+
+
+def test_classifier_on_synthetic_zbar():
+    """Thresholds are per lattice column: per_column = N_bulk / Nx (~Ny) scales the per-particle change."""
+    nx, ny = 100, 40
+    nbulk = nx * ny - 181
+    per_column = nbulk / nx
+    g = np.linspace(0, 0.1, 200)
+    rng = np.random.default_rng(1)
+    core = 6.0 - 14 / nbulk
+    # glide: the core moves through the crystal; a few contacts at the core flicker
+    glide = core + rng.choice([-4, -2, 0, 0, 0, 2, 4], size=len(g)) / nbulk
+    r = sweep.classify_series(g, glide, True, per_column)
+    assert r["class"] == "glide" and r["dz_per_column"] < 0.1
+    # no drop and intact: no-yield
+    assert sweep.classify_series(g, glide, False, per_column)["class"] == "no-yield"
+    # breakage: a band of the crystal loses contacts after gamma = 0.04 (here 1.5 contact ends per column)
+    broken = core - np.clip(g - 0.04, 0, None) / 0.06 * 1.5 / per_column
+    res = sweep.classify_series(g, broken, True, per_column)
+    assert res["class"] == "breakage" and res["dz_per_column"] == pytest.approx(1.5, rel=1e-6)
+    # the same per-particle change is breakage in a small box only if it is extensive per column
+    assert sweep.classify_series(g, broken, True, per_column / 10)["class"] == "glide"
+    # just below / above the threshold (0.5 contact ends per column)
+    for dz, cls in ((0.49, "glide"), (0.51, "breakage")):
+        step = np.where(g > 0.05, core - dz / per_column, core)
+        assert sweep.classify_series(g, step, True, per_column)["class"] == cls
+        step = np.where(g > 0.05, core + dz / per_column, core)    # gaining contacts counts the same
+        assert sweep.classify_series(g, step, True, per_column)["class"] == cls
+    # the hexatic criterion alone (0.2 of |psi6| lost per column)
+    assert sweep.classify_series(g, glide, True, per_column, psi6_drop=0.3 / per_column)["class"] == "breakage"
+    assert sweep.classify_series(g, glide, True, per_column, psi6_drop=0.05 / per_column)["class"] == "glide"
+    assert sweep.classify_series(g, broken, True, per_column, dz_threshold=2.0)["class"] == "glide"
+
+
+def _hex_frame(nx=20, ny=10, a=1.0e-3, noise=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    h = np.sqrt(3) / 2 * a
+    xs, ys, types = [], [], []
+    for j in range(ny + 2):
+        for i in range(nx):
+            xs.append((i + 0.5 * (j % 2)) * a)
+            ys.append(j * h)
+            types.append(2 if j == 0 else (3 if j == ny + 1 else 1))
+    x = np.array(xs) + noise * a * rng.standard_normal(len(xs))
+    y = np.array(ys) + noise * a * rng.standard_normal(len(xs))
+    return {"timestep": 0, "natoms": len(x), "box": np.array([[0, nx * a], [-h, (ny + 2) * h], [-a, a]]),
+            "columns": {"x": x, "y": y, "type": np.array(types)}}
+
+
+def test_psi6_perfect_and_disordered():
+    perfect = psi6_summary(_hex_frame())
+    assert perfect["local"] == pytest.approx(1.0, abs=1e-12)
+    assert perfect["global"] == pytest.approx(1.0, abs=1e-12)
+    assert perfect["n"] == 200
+    disordered = psi6_summary(_hex_frame(noise=0.25))
+    assert disordered["local"] < 0.8
+
+
+def test_bisection_finds_muc_within_tol():
+    for muc in (0.037, 0.37, 0.9):
+        for per_round in (1, 2):
+            calls = []
+
+            def evaluate(mus):
+                calls.append(list(mus))
+                return {m: ("glide" if m < muc else "breakage") for m in mus}
+            r = sweep.find_muc(evaluate, 0.0, 1.0, 0.05, per_round=per_round)
+            assert r["status"] == "bracketed"
+            assert r["lo"] < muc <= r["hi"] and r["uncertainty"] <= 0.05
+            assert abs(r["mu_c"] - muc) <= 0.025
+            assert all(len(c) <= max(2, per_round) for c in calls)
+    r = sweep.find_muc(lambda mus: {m: "breakage" for m in mus}, 0.1, 1.0, 0.05)
+    assert r["status"] == "below_lo"
+    r = sweep.find_muc(lambda mus: {m: "glide" for m in mus}, 0.0, 0.5, 0.05)
+    assert r["status"] == "above_hi"
+    # no-yield (intact crystal, no drop) counts on the low side: mu_c is where the order is lost
+    r = sweep.find_muc(lambda mus: {m: ("no-yield" if m < 0.01 else "glide" if m < 0.2 else "breakage")
+                                    for m in mus}, 0.0, 1.0, 0.05)
+    assert r["lo"] < 0.2 <= r["hi"]
+
+
+def test_muc_with_mocked_case_runner(tmp_path, monkeypatch):
+    """muc_for_alpha drives real case descriptions through a mocked runner: one case per evaluation."""
+    muc = 0.23
+    ran = []
+
+    def fake_run_cases(cases, **kw):
+        for c in cases:
+            ran.append(c["name"])
+            d = Path(c["dir"])
+            d.mkdir(parents=True, exist_ok=True)
+            mu = float(c["variables"]["mu"])
+            (d / "done.json").write_text(json.dumps({"status": "complete"}))
+            (d / "summary.json").write_text(json.dumps({"sweep": {"class": "glide" if mu < muc else "breakage"}}))
+        return {"finished": [c["name"] for c in cases], "failed": {}, "launches": 1}
+    monkeypatch.setattr(sweep, "run_cases", fake_run_cases)
+    monkeypatch.setattr(sweep, "ensure_summary", lambda d, **kw: json.loads((Path(d) / "summary.json").read_text()))
+    r = sweep.muc_for_alpha(0.95, 0.0, 1.0, 0.05, "tiny", tmp_path, nprocs=2, partitions=2, progress=False)
+    assert r["status"] == "bracketed" and r["lo"] < muc <= r["hi"] and r["uncertainty"] <= 0.05
+    assert len(ran) == len(set(ran)) == len(r["evaluations"])
+    assert json.loads((tmp_path / "muc_a0.95.json").read_text())["mu_c"] == pytest.approx(r["mu_c"])
+
+
+def test_driver_files(tmp_path):
+    cases = sweep.grid_cases(tmp_path, "tiny", alphas=[0.93], mus=[0.0, 0.1])
+    launch = [(c, dict(c["variables"], outdir=c["dir"], plugin="/x/p.so")) for c in cases]
+    driver = sweep.write_driver(tmp_path / "work", launch)
+    text = driver.read_text()
+    assert "uloop 2" in text and "next sweep_case" in text and "clear" in text
+    case1 = (tmp_path / "work" / "case_1.lmp").read_text().splitlines()
+    # every index variable of the deck is deleted before the case's own are defined
+    for name in ("alpha", "mu", "Nx", "relax_stop", "restart_file", "resume", "plugin"):
+        assert f"variable {name} delete" in case1
+    assert case1.index("variable alpha delete") < case1.index("variable alpha index 0.93")
+    assert case1[-2].startswith("include ") and case1[-2].endswith("in.dislocation.lmp")
+    assert sweep.layout(2, 2, 5) == (2, 1)
+    assert sweep.layout(2, 2, 1) == (1, 2)
+    assert sweep.layout(4, 2, 9) == (2, 2)
+    with pytest.raises(ValueError):
+        sweep.layout(3, 2, 4)
+    assert sweep.case_name(0.93, 1e-4) == "a0.93_mu0.0001"
+    assert sweep.case_name(0.9, 0.0625, "no") == "a0.9_mu0.0625_nodisl"
