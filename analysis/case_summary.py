@@ -172,14 +172,15 @@ def summarize(case_dir, **yield_params):
                    "yield_rule": yrep["params"], "results": results})
 
 
-def write_json_atomic(obj, path):
-    """Write JSON to path via a temporary file in the same directory and os.replace."""
+def write_text_atomic(text, path):
+    """Write text to path through a temporary file in the same directory, fsync and os.replace: a reader
+    sees the old file or the whole new one, never a part."""
     path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w") as fh:
-            json.dump(obj, fh, indent=2, sort_keys=False)
-            fh.write("\n")
+            fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -187,6 +188,10 @@ def write_json_atomic(obj, path):
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def write_json_atomic(obj, path):
+    write_text_atomic(json.dumps(obj, indent=2) + "\n", path)
 
 
 def main(argv=None):

@@ -68,6 +68,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .case_summary import write_json_atomic, write_text_atomic
 from .lammps_run import ROOT, lmp_binary, mpi_prefix, plugin_path
 
 DECK_MAIN = ROOT / "inputs" / "in.dislocation.lmp"
@@ -199,27 +200,6 @@ def read_done(case_dir):
 
 def is_finished(case_dir):
     return read_done(case_dir) is not None
-
-
-def write_text_atomic(text, path):
-    """Write text to path through a temporary file in the same directory, fsync and os.replace."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def write_json_atomic(obj, path):
-    write_text_atomic(json.dumps(obj, indent=2) + "\n", path)
 
 
 def restart_step(path):
@@ -499,7 +479,6 @@ def classify_case(case_dir, summary=None, **thresholds):
 def summarize_case(case_dir, **thresholds):
     """Write CASE/summary.json (analysis.case_summary + a 'sweep' block) atomically; returns the dict."""
     from .case_summary import summarize
-    from .case_summary import write_json_atomic as cs_write
     cdir = Path(case_dir)
     summary = summarize(cdir)
     lt = loop_time(cdir)
@@ -513,7 +492,7 @@ def summarize_case(case_dir, **thresholds):
     summary["sweep"] = block
     from .case_summary import _clean
     summary = _clean(summary)
-    cs_write(summary, cdir / "summary.json")
+    write_json_atomic(summary, cdir / "summary.json")
     return summary
 
 
