@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from analysis.dump import read_dump
 from analysis.lammps_run import run_script
 
 E, NU, D, RHO, ALPHA, NX, NY = 1.0e6, 0.45, 1.0e-3, 1000.0, 0.95, 10, 6
@@ -31,42 +32,31 @@ neigh_modify delay 0 every 1 check yes
 # walls frozen (not integrated): they do no work; the unrelaxed lattice converts elastic energy into motion
 fix move bulk nve/sphere
 fix plane all enforce2d
+group walls subtract all bulk
+write_dump walls custom walls.dump id x y vx vy omegaz modify sort id format float %.17g
 dump snap bulk custom {every} snap.dump id x y vx vy omegaz
 dump_modify snap sort id format float %.17g
 run {steps}
 """
 
 
-def read_frames(path):
-    frames, lines, i = [], path.read_text().split("\n"), 0
-    while i < len(lines) and lines[i].startswith("ITEM: TIMESTEP"):
-        n = int(lines[i + 3])
-        box = np.array([[float(v) for v in lines[i + 5 + k].split()[:2]] for k in range(3)])
-        data = np.array([[float(v) for v in ln.split()] for ln in lines[i + 9:i + 9 + n]])
-        frames.append((box, data))
-        i += 9 + n
-    return frames
-
-
 def total_energies(workdir):
     """Energy of the whole system for each dumped frame (walls are static: only their contacts count)."""
     mass = RHO * np.pi * D**3 / 6.0
     inertia = mass * D**2 / 10.0
-    wall_lines = []
-    base = read_frames(workdir / "walls.dump")[0][1]
-    wall_xy = base[:, 1:3]
+    wall_xy = np.column_stack([read_dump(workdir / "walls.dump")[0]["columns"][k] for k in ("x", "y")])
     out = []
-    for box, data in read_frames(workdir / "snap.dump"):
-        length = box[0, 1] - box[0, 0]
-        xy = np.vstack([data[:, 1:3], wall_xy])
-        kinetic = 0.5 * mass * (data[:, 3]**2 + data[:, 4]**2).sum() + 0.5 * inertia * (data[:, 5]**2).sum()
+    for frame in read_dump(workdir / "snap.dump"):
+        c = frame["columns"]
+        length = frame["box"][0, 1] - frame["box"][0, 0]
+        xy = np.vstack([np.column_stack([c["x"], c["y"]]), wall_xy])
+        kinetic = 0.5 * mass * (c["vx"]**2 + c["vy"]**2).sum() + 0.5 * inertia * (c["omegaz"]**2).sum()
         dx = xy[:, None, 0] - xy[None, :, 0]
         dx -= length * np.rint(dx / length)    # periodic in x
         dy = xy[:, None, 1] - xy[None, :, 1]
-        r = np.hypot(dx, dy)
-        overlap = np.clip(D - r, 0.0, None)
+        overlap = np.clip(D - np.hypot(dx, dy), 0.0, None)
         np.fill_diagonal(overlap, 0.0)
-        nb = len(data)
+        nb = len(c["x"])
         overlap[nb:, nb:] = 0.0    # wall-wall contacts never change: constant, left out
         elastic = 0.5 * (0.4 * K_N * overlap**2.5).sum()
         out.append(kinetic + elastic)
@@ -78,9 +68,7 @@ def run_energy(tmp_path, dt, e, damping):
     work = tmp_path / f"dt{dt:g}_{damping}"
     script = SCRIPT.format(nx=NX, ny=NY, alpha=ALPHA, d=D, rho=RHO, E=E, nu=NU, e=e, damping=damping,
                            dt=dt, every=steps // 200, steps=steps)
-    script = script.replace("run ", "write_dump all custom walls.dump id x y vx vy omegaz modify sort id "
-                            "format float %.17g\nvariable dummy equal 0\nrun ", 1)
-    run_script(script.replace("write_dump all", "group walls subtract all bulk\nwrite_dump walls"), work)
+    run_script(script, work)
     return total_energies(work)
 
 
