@@ -237,17 +237,19 @@ def test_deck_yield_stress_equals_stock(configs, tmp_path):
 
 # ---- restart: a run split by write_restart/read_restart ---------------------------------------------------
 
-SPLIT_FIRST = """plugin load ${{plugin}}
-read_restart {restart}
-comm_modify vel yes
-{pair}
-timestep 8.9e-6
+# the deck's shear, in both halves (a .format template: braces doubled)
+SPLIT_MOTION = """timestep 8.9e-6
 neighbor 1.0e-4 bin
 neigh_modify delay 0 every 1 check yes
 fix move_bulk bulk nve/sphere
 fix shear_top top move linear ${{vw}} 0.0 0.0
 fix plane all enforce2d
-run {n1}
+"""
+SPLIT_FIRST = """plugin load ${{plugin}}
+read_restart {restart}
+comm_modify vel yes
+{pair}
+""" + SPLIT_MOTION + """run {n1}
 write_restart mid.restart
 write_data mid.data nocoeff
 {rest}
@@ -257,13 +259,7 @@ SPLIT_SECOND = """plugin load ${{plugin}}
 {read}
 comm_modify vel yes
 {pair}
-timestep 8.9e-6
-neighbor 1.0e-4 bin
-neigh_modify delay 0 every 1 check yes
-fix move_bulk bulk nve/sphere
-fix shear_top top move linear ${{vw}} 0.0 0.0
-fix plane all enforce2d
-run 0
+""" + SPLIT_MOTION + """run 0
 {dump0}
 run {n2}
 {dump1}
