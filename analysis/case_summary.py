@@ -32,7 +32,7 @@ import numpy as np
 from .core import find_core
 from .dump import last_frame
 from .series import gamma_at_step, read_series, wall_mean
-from .yield_point import DEFAULTS, yield_report
+from .yield_point import yield_report, yield_rule_of_case
 
 PARAMETERS = ("Nx", "Ny", "alpha", "d", "rho", "dislocation", "E", "e", "nu", "mu", "damping", "dt", "skin",
               "out_every", "relax_steps", "shear_steps", "rate", "strain", "snap_strain", "H", "natoms")
@@ -75,8 +75,10 @@ def parse_log(path):
             p["dt"] = float(m[1])
         elif m := re.match(r"^neighbor\s+(\S+)\s+bin$", ln):
             p["skin"] = float(m[1])
-        elif m := re.match(r"^thermo\s+(\d+)$", ln):
+        elif m := re.match(r"^Time series every (\d+) steps$", ln):
             p["out_every"] = int(m[1])
+        elif (m := re.match(r"^thermo\s+(\d+)$", ln)) and "out_every" not in p:
+            p["out_every"] = int(m[1])     # logs of decks older than the thermo_every variable
         elif m := re.match(r"^variable\s+vw\s+equal\s+(\S+?)\*(\S+)$", ln):
             p.update(rate=float(m[1]), H=float(m[2]))
         elif m := re.match(r"^variable\s+(?:shear_steps\s+equal|shear_end\s+equal\s+\d+\+)\s*ceil\((\S+?)/\(", ln):
@@ -156,7 +158,10 @@ def summarize(case_dir, **yield_params):
         params["shear_steps"] = params["shear_end_step"] - params["shear_start_step"]
     relax = read_series(case / "relax.csv") if (case / "relax.csv").exists() else None
     shear = read_series(case / "shear.csv")
-    yrep = yield_report(case / "shear.csv", **yield_params)
+    # the deck's own yield rule (its 'Yield rule:' log line), unless parameters are given explicitly
+    rule = dict(yield_rule_of_case(case))
+    rule.update({k: v for k, v in yield_params.items() if v is not None})
+    yrep = yield_report(case / "shear.csv", **rule)
     results = {
         "yield": yrep["yield"],
         "yield_reason": yrep["reason"],
@@ -199,10 +204,11 @@ def main(argv=None):
                                  description="Write summary.json for a complete case directory.")
     ap.add_argument("case", help="case directory (with done.json)")
     ap.add_argument("-o", "--output", help="output file (default CASE/summary.json)")
-    ap.add_argument("--drop-frac", type=float, default=DEFAULTS["drop_frac"])
-    ap.add_argument("--noise-k", type=float, default=DEFAULTS["noise_k"])
+    # the yield rule defaults to the deck's own (its 'Yield rule:' log line, else analysis.yield_point.DEFAULTS)
+    ap.add_argument("--drop-frac", type=float, default=None)
+    ap.add_argument("--noise-k", type=float, default=None)
     ap.add_argument("--abs-threshold", type=float, default=None)
-    ap.add_argument("--min-drop-samples", type=int, default=DEFAULTS["min_drop_samples"])
+    ap.add_argument("--min-drop-samples", type=int, default=None)
     args = ap.parse_args(argv)
     case = Path(args.case)
     if not case.is_dir():

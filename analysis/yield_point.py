@@ -39,13 +39,16 @@ CLI:  /usr/bin/python3 -m analysis.yield_point runs/case/shear.csv [--drop-frac 
 import argparse
 import json
 import math
+import re
 import sys
+from pathlib import Path
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
 DEFAULTS = dict(drop_frac=0.05, noise_k=10.0, abs_threshold=None, noise_window=0.2, noise_min_points=8,
-                min_points=8, min_drop_samples=1)
+                min_points=8, min_drop_samples=1, after=0.0)
+RULE_LINE = re.compile(r"^Yield rule: yield_drop (\S+) yield_floor (\S+) yield_after (\S+)\s*$", re.M)
 
 
 @dataclass
@@ -57,7 +60,9 @@ class YieldPoint:
     drop_index: int       # first row where the drop criterion holds
     drop_gamma: float
     threshold: float      # thr at the drop row
-    noise: float          # noise estimate used for the floor (nan when abs_threshold was given)
+    noise: float          # noise estimate of the early series (estimate_noise)
+    drop: float           # M - s at the drop row
+    drop_over_noise: float  # drop / noise (inf for a noise-free series)
 
     def as_dict(self):
         return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in asdict(self).items()}
@@ -77,7 +82,7 @@ def estimate_noise(s, window=DEFAULTS["noise_window"], min_points=DEFAULTS["nois
 def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k=DEFAULTS["noise_k"],
                abs_threshold=DEFAULTS["abs_threshold"], noise_window=DEFAULTS["noise_window"],
                noise_min_points=DEFAULTS["noise_min_points"], min_points=DEFAULTS["min_points"],
-               min_drop_samples=DEFAULTS["min_drop_samples"]):
+               min_drop_samples=DEFAULTS["min_drop_samples"], after=DEFAULTS["after"]):
     """First-drop yield point of sigma_xy(gamma) (rule in the module docstring), or None.
 
     gamma, sxy, syy: 1-d arrays of equal length in strain order; rows with a non-finite gamma or sxy are
@@ -103,12 +108,8 @@ def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k
         return None
     s = sxy[rows]
 
-    if abs_threshold is None:
-        noise = estimate_noise(s, noise_window, noise_min_points)
-        floor = noise_k * noise
-    else:
-        noise = float("nan")
-        floor = float(abs_threshold)
+    noise = estimate_noise(s, noise_window, noise_min_points)
+    floor = noise_k * noise if abs_threshold is None else float(abs_threshold)
 
     running_max = np.maximum.accumulate(s)
     # first index of the running maximum, and the minimum up to it
@@ -116,12 +117,10 @@ def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k
     is_new_max[0] = True
     is_new_max[1:] = s[1:] > running_max[:-1]
     peak = np.maximum.accumulate(np.where(is_new_max, np.arange(len(s)), 0))
-    low_before_peak = np.minimum.accumulate(s)[peak]
-
     thr = np.maximum(drop_frac * np.abs(running_max), floor)
     drawdown = running_max - s
-    rise = running_max - low_before_peak
-    hit = (drawdown > thr) & (rise > thr)
+    rise = running_max - s[0]
+    hit = (drawdown > thr) & (rise > thr) & (gamma[rows] > after)
     if min_drop_samples > 1:
         # the drop must persist: min_drop_samples consecutive hits below the same running maximum
         run = np.zeros(len(s), int)
@@ -136,8 +135,22 @@ def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k
         return None
     p = int(peak[first])
     i, j = int(rows[p]), int(rows[first])
+    drop = float(drawdown[first])
     return YieldPoint(index=i, gamma=float(gamma[i]), sxy=float(sxy[i]), syy=float(syy_arr[i]),
-                      drop_index=j, drop_gamma=float(gamma[j]), threshold=float(thr[first]), noise=noise)
+                      drop_index=j, drop_gamma=float(gamma[j]), threshold=float(thr[first]), noise=noise,
+                      drop=drop, drop_over_noise=drop / noise if noise > 0 else float("inf"))
+
+
+def yield_rule_of_case(case_dir):
+    """The deck's own stop rule of a case (its 'Yield rule:' line in log.lammps, the last one) as find_yield
+    parameters: {'drop_frac', 'abs_threshold', 'after'}; {} for a case sheared without shear_stop yield."""
+    path = Path(case_dir) / "log.lammps"
+    text = path.read_text(errors="replace") if path.exists() else ""
+    found = RULE_LINE.findall(text)
+    if not found:
+        return {}
+    drop, floor, after = (float(v) for v in found[-1])
+    return {"drop_frac": drop, "abs_threshold": floor, "after": after}
 
 
 def yield_from_series(series, **params):

@@ -1,0 +1,83 @@
+"""How the shear starts (inputs/include/shear.lmp): the smooth velocity ramp moves the top wall as written,
+and -var resume relaxed shears the very crystal another case relaxed."""
+import numpy as np
+import pytest
+
+from analysis.dump import read_dump
+from analysis.lammps_run import run_case
+from analysis.series import read_series
+
+CASE = dict(Nx=12, Ny=8, alpha=0.93, mu=0.1, relax_steps=3000, rate=0.5, strain=0.02, out_every=100,
+            snap_strain=0.005)
+STRESSES = ("sxy_top", "syy_top", "sxy_bot", "syy_bot")
+D, DT = 1.0e-3, 8.9e-6
+
+
+@pytest.fixture(scope="module")
+def relaxed(tmp_path_factory):
+    out = tmp_path_factory.mktemp("relaxed")
+    run_case(out, **CASE)
+    return out
+
+
+def wall_x(frame):
+    c = frame["columns"]
+    order = np.argsort(c["id"])
+    return c["x"][order][c["type"][order] == 3]
+
+
+def test_resume_relaxed_shears_the_same_crystal(relaxed, tmp_path):
+    assert (relaxed / "relaxed.restart").exists() and (relaxed / "relaxed.restart.lmp").exists()
+    run_case(tmp_path, resume="relaxed", restart_file=relaxed / "relaxed.restart", **CASE)
+    first = read_series(relaxed / "shear.csv")
+    again = read_series(tmp_path / "shear.csv")
+    np.testing.assert_array_equal(first["step"], again["step"])
+    np.testing.assert_array_equal(first["gamma"], again["gamma"])
+    scale = np.abs(first["sxy_top"]).max()
+    for col in STRESSES:
+        # as for a mid-shear restart (test_restart_resume): the first force evaluation after read_restart
+        # uses full-step velocities, a difference of ~1e-7 of the stress scale
+        assert np.abs(first[col] - again[col]).max() <= 1e-6 * scale, col
+    relax = read_series(tmp_path / "relax.csv")
+    assert len(relax) == 1                                           # the relaxed state's one row
+    done = (tmp_path / "done.json").read_text()
+    assert '"relax_steps": ' + (relaxed / "relaxed.restart.lmp").read_text().split()[-1] in done
+
+
+def test_ramp_moves_the_wall_as_prescribed(relaxed, tmp_path):
+    ramp = 0.002                                                     # s: 225 steps
+    run_case(tmp_path, resume="relaxed", restart_file=relaxed / "relaxed.restart", shear_ramp=ramp, **CASE)
+    frames = read_dump(tmp_path / "shear.dump")
+    x0 = wall_x(frames[0])
+    H = np.sqrt(3.0) * (CASE["Ny"] + 1) * CASE["alpha"] * D / 2.0
+    vw = CASE["rate"] * H
+    L = CASE["Nx"] * CASE["alpha"] * D
+    for fr in frames[1:]:
+        t = fr["timestep"] * DT
+        expect = vw * (0.5 * (t - ramp / np.pi * np.sin(np.pi * t / ramp)) if t < ramp else t - 0.5 * ramp)
+        dx = (wall_x(fr) - x0 + 0.5 * L) % L - 0.5 * L                 # the wall row crosses the periodic box
+        # dump positions carry 6 significant digits: 1e-7 m at x ~ 1e-2 m
+        np.testing.assert_allclose(dx, expect, rtol=0, atol=2.0e-7)
+        assert np.ptp(dx) <= 2.0e-7                                     # the wall moves as one rigid row
+    s = read_series(tmp_path / "shear.csv")
+    t = s["step"] * DT
+    wall = vw * np.where(t < ramp, 0.5 * (t - ramp / np.pi * np.sin(np.pi * t / ramp)), t - 0.5 * ramp)
+    np.testing.assert_allclose(s["gamma"], wall / H, rtol=1e-9, atol=1e-15)   # gamma = wall displacement / H
+    assert s["gamma"][-1] >= CASE["strain"]
+
+
+def test_ramp_lowers_the_start_transient(relaxed, tmp_path):
+    """The wall's velocity jump launches an elastic wave that the bottom wall feels as a stress jump; over
+    the first strain 1e-3 the ramped start's top-bottom wall stress difference is smaller."""
+    series = {}
+    for ramp in (0.0, 0.004):
+        out = tmp_path / f"ramp{ramp}"
+        run_case(out, resume="relaxed", restart_file=relaxed / "relaxed.restart", shear_ramp=ramp,
+                 **dict(CASE, out_every=10, strain=1e-3))
+        series[ramp] = read_series(out / "shear.csv")
+
+    def imbalance(s):
+        early = s["gamma"] <= 1e-3
+        return np.abs(s["sxy_top"][early] - s["sxy_bot"][early]).max()
+
+    assert imbalance(series[0.004]) < 0.5 * imbalance(series[0.0])
