@@ -28,6 +28,7 @@ PAPER_RATE = 1e-3
 # strain cap per mu: a few Peierls periods past the first drop seen in exploratory runs (alpha = 0.93:
 # gamma* ~ 5e-4, 1.2e-3, 4.6e-3 at mu = 0, 1e-3, 0.01)
 STRAIN_CAP = {0.0: 3e-3, 1e-3: 6e-3, 0.01: 0.02}
+JUMP_STRAIN_CAP = 1.5e-3                      # the jump-start cases shear to a fixed strain (no stop rule)
 PEIERLS = 1.0 / (150 * 3 ** 0.5 / 2 * 61)     # Peierls period of strain at Nx = 150, Ny = 60
 RULE = dict(shear_stop="yield", yield_drop="0.002", yield_floor="1e-7", yield_after=f"{0.5 * PEIERLS:.6g}",
             post_yield="5e-4", snap_strain="1")
@@ -50,7 +51,7 @@ def study_cases(out, alphas=ALPHAS, mus=MUS, rates=RATES):
             for rate, jump in variants:
                 v = dict(base, rate=fmt_num(rate))
                 if jump:   # the paper's start; its transient would trip the stop rule: shear to the cap
-                    v.update(shear_ramp="0", shear_stop="strain")
+                    v.update(shear_ramp="0", shear_stop="strain", strain=fmt_num(JUMP_STRAIN_CAP))
                 name = case_name(a, m, rate, jump)
                 if name != relax_name:
                     v.update(resume="relaxed", restart_file=str(restart))

@@ -70,6 +70,8 @@ import numpy as np
 
 from .case_summary import write_json_atomic, write_text_atomic
 from .lammps_run import ROOT, lmp_binary, mpi_prefix, plugin_path
+from .series import read_series, wall_mean
+from .yield_point import DEFAULTS as YIELD_DEFAULTS, find_yield
 
 DECK_MAIN = ROOT / "inputs" / "in.dislocation.lmp"
 DECK_FAST = ROOT / "inputs" / "in.fast.lmp"
@@ -84,6 +86,7 @@ DEFAULT_MUS = (0.0, 1e-4, 1e-3, 3e-3, 0.01, 0.03, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5
 
 CLASS_GLIDE, CLASS_BREAK, CLASS_NOYIELD = "glide", "breakage", "no-yield"
 # thresholds per lattice column (module docstring): contact ends changed per column, hexatic disorder per column
+SMALL_MU_RATE = 3e-3    # 1/s, the 'paper' preset's rate at mu <= 0.01 (docs/reproduction.md: rate convergence)
 CLASSIFIER_DEFAULTS = dict(dz_threshold=0.5, psi6_threshold=0.2)
 ZBAR_STRAIN = 0.13      # Fig. 2: structures and Zbar compared at gamma ~ 0.13
 
@@ -125,8 +128,24 @@ PRESETS = {
               "rate 0.1/s, relaxation until converged (<= 1e5 steps), shear until 0.05 past the first drop "
               "(capped at 0.15)",
     ),
-    # the paper's protocol (deck defaults); for clusters
+    # the paper's study at the paper's size (issue #11, docs/reproduction.md): inputs/in.fast.lmp (pair
+    # granular/hmt, relaxation until converged, smooth shear start, Peierls-resolved sampling, first-drop stop
+    # rule) at the rate the rate study validated per regime (docs/reproduction.md, "Rate convergence"):
+    #   mu >= 0.03: the fast deck's rate (dislocation speed 0.52 m/s, 0.0706/s), 0.05 strain after the first drop
+    #     for the glide/breakage classifier, snapshots every 0.01;
+    #   mu <= 0.01 (the Peierls and crossover regime): SMALL_MU_RATE, 4 Peierls periods after the first drop.
+    # Control crystals (no dislocation, no Peierls regime) always use the fast rate.
     "paper": dict(
+        deck=lambda: DECK_FAST,
+        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, post_yield=0.05,
+                       snap_strain=0.01, restart_every=20000),
+        regimes=((0.01, dict(rate=SMALL_MU_RATE, post_yield=5e-4, snap_strain=1, restart_every=100000)),),
+        alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
+        about="Nx=150, Ny=60 (9030 particles), the fast protocol (inputs/in.fast.lmp) with the rate validated per "
+              f"regime (mu <= 0.01: {SMALL_MU_RATE}/s), shear until after the first drop",
+    ),
+    # the paper's literal protocol (deck defaults); for clusters
+    "paper-literal": dict(
         deck=lambda: DECK_MAIN,
         variables=dict(Nx=150, Ny=60, relax_steps=10000000, rate=1.0e-3, strain=0.15, out_every=10000,
                        snap_strain=0.01, restart_every=500000),
@@ -169,9 +188,16 @@ def case_name(alpha, mu, dislocation="yes"):
 
 
 def make_case(out, alpha, mu, preset, overrides=None, dislocation="yes"):
-    """One case of a sweep: {'name', 'dir', 'deck', 'variables'} (variables as strings, without outdir)."""
+    """One case of a sweep: {'name', 'dir', 'deck', 'variables'} (variables as strings, without outdir).
+    A preset's 'regimes' ((mu_max, variables), ...) add the variables of the first regime with mu <= mu_max
+    to a case with a dislocation; overrides win over both."""
     deck, variables = preset_variables(preset)
     variables = dict(variables)
+    if dislocation == "yes":
+        for mu_max, extra in PRESETS[preset].get("regimes", ()):
+            if float(mu) <= mu_max:
+                variables.update(extra)
+                break
     variables.update(overrides or {})
     variables.update(alpha=fmt_num(alpha), mu=fmt_num(mu))
     if dislocation != "yes":
@@ -696,7 +722,9 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
 CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate", "sigma_xy_star_over_E",
                "sigma_yy_star_over_E", "ratio", "gamma_star", "sigma_xy_max_over_E", "Zbar_start", "Zbar_at_0.13", "Zbar_end",
                "gamma_end", "dZbar_max", "dZ_per_column", "psi6_drop_per_column", "psi6_relaxed", "psi6_end", "class", "wall_time_s", "ranks",
-               "relax_steps", "shear_steps")
+               "relax_steps", "shear_steps", "drop_over_E", "drop_over_noise", "sigma_xy_star_drop1pct",
+               "sigma_xy_star_drop5pct")
+ALT_DROP_FRACS = (0.01, 0.05)   # the rule's drop fraction changed, other parameters kept: the choice's effect
 
 
 def case_dirs(out):
@@ -724,6 +752,13 @@ def case_row(case_dir, **thresholds):
     sxy = y["sxy"] if y else None
     syy = y["syy"] if y else None
     done = s.get("done") or {}
+    alt = {}
+    shear = read_series(Path(case_dir) / "shear.csv")
+    for frac in ALT_DROP_FRACS:
+        rule = dict(s.get("yield_rule") or {}, drop_frac=frac)
+        rule = {k: v for k, v in rule.items() if k in YIELD_DEFAULTS}
+        yp = find_yield(shear["gamma"], wall_mean(shear)[0], None, **rule)
+        alt[frac] = yp.sxy if yp else None
     return {
         "case": Path(case_dir).name, "alpha": par("alpha"), "mu": par("mu"),
         "dislocation": p.get("dislocation", variables.get("dislocation", "yes")),
@@ -738,6 +773,8 @@ def case_row(case_dir, **thresholds):
         "psi6_relaxed": (sw.get("psi6_relaxed") or {}).get("local"), "psi6_end": (sw.get("psi6_end") or {}).get("local"),
         "class": sw.get("class"), "wall_time_s": sw.get("wall_time_s"), "ranks": sw.get("ranks"),
         "relax_steps": done.get("relax_steps"), "shear_steps": done.get("shear_steps"),
+        "drop_over_E": y.get("drop") if y else None, "drop_over_noise": y.get("drop_over_noise") if y else None,
+        "sigma_xy_star_drop1pct": alt[0.01], "sigma_xy_star_drop5pct": alt[0.05],
     }
 
 
