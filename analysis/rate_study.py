@@ -7,6 +7,7 @@ the shear. Every series is sampled peierls_samples times per Peierls period of s
 
     /usr/bin/python3 -m analysis.rate_study run   --out runs/small_mu [--np 2 --partitions 2]
     /usr/bin/python3 -m analysis.rate_study table --out runs/small_mu [--csv docs/.../small_mu.csv]
+    /usr/bin/python3 -m analysis.rate_study figures --out runs/small_mu [--dir docs/images/reproduction]
 
 Case names: a<alpha>_mu<mu>_r<rate>[_jump]. Cases run through analysis.sweep's partition runner, so an
 interrupted study resumes where it stopped.
@@ -112,6 +113,54 @@ def table(out, csv_path=None):
     return rows
 
 
+def figures(out, dest):
+    """rate_convergence.png (sigma*_xy/E against rate, per mu and alpha) and start_mu0.png (sigma_xy(gamma) at
+    mu = 0, alpha = 0.93, ramped and jump starts at the fastest and the paper's rate). Returns the paths."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    out, dest = Path(out), Path(dest)
+    dest.mkdir(parents=True, exist_ok=True)
+    rows = table(out)
+    fig, axes = plt.subplots(1, len(MUS), figsize=(4.2 * len(MUS), 3.6), constrained_layout=True)
+    for ax, m in zip(axes, MUS):
+        for a in ALPHAS:
+            for start, style in (("ramp", "o-"), ("jump", "x--")):
+                pts = sorted((r["rate"], r["sigma_xy_star_over_E"]) for r in rows if r["alpha"] == a and
+                             r["mu"] == m and r["start"] == start and r["sigma_xy_star_over_E"] is not None)
+                if pts:
+                    ax.plot(*zip(*pts), style, ms=4, label=f"α = {a}" + (" (jump)" if start == "jump" else ""))
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("shear rate [1/s]")
+        ax.set_title(f"μ = {m:g}")
+    axes[0].set_ylabel("σ*_xy / E (first drop)")
+    axes[0].legend(fontsize=6)
+    paths = [dest / "rate_convergence.png"]
+    fig.savefig(paths[0], dpi=110)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(6.5, 3.6), constrained_layout=True)
+    for rate in (RATES[0], PAPER_RATE):
+        for jump in (False, True):
+            cdir = out / case_name(0.93, 0.0, rate, jump)
+            if read_done(cdir) is None:
+                continue
+            srs = read_series(cdir / "shear.csv")
+            ax.plot(srs["gamma"], wall_mean(srs)[0], lw=0.8,
+                    label=f"rate {rate:g}/s, " + ("velocity jump" if jump else "smooth ramp"))
+    for k in range(1, int(JUMP_STRAIN_CAP / PEIERLS) + 1):
+        ax.axvline(k * PEIERLS, color="0.85", lw=0.5, zorder=0)
+    ax.set_xlim(0, JUMP_STRAIN_CAP)
+    ax.set_xlabel("γ (grey: Peierls periods)")
+    ax.set_ylabel("σ_xy / E")
+    ax.set_title("α = 0.93, μ = 0: how the shear starts")
+    ax.legend(fontsize=7)
+    paths.append(dest / "start_mu0.png")
+    fig.savefig(paths[1], dpi=110)
+    plt.close(fig)
+    return paths
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python3 -m analysis.rate_study", description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -122,7 +171,14 @@ def main(argv=None):
     t = sub.add_parser("table", help="print (and optionally write) the rate table")
     t.add_argument("--out", default="runs/small_mu")
     t.add_argument("--csv")
+    f = sub.add_parser("figures", help="rate_convergence.png and start_mu0.png")
+    f.add_argument("--out", default="runs/small_mu")
+    f.add_argument("--dir", default="docs/images/reproduction")
     args = ap.parse_args(argv)
+    if args.cmd == "figures":
+        for p in figures(args.out, args.dir):
+            print(p)
+        return 0
     if args.cmd == "run":
         first, rest = study_cases(args.out)
         for batch in (first, rest):

@@ -2,36 +2,29 @@
 'yielding' refers mechanically to the event marked by the first drop in shear stress"; Fig. 3a marks it
 with vertical lines, and sigma*_xy, sigma*_yy of Fig. 4 are the stresses there).
 
-The rule (docs/analysis.md)
----------------------------
+The rule (docs/analysis.md), the same as the deck's stop rule (inputs/include/yield_stop.lmp)
+----------------------------------------------------------------------------------------------
 s = sigma_xy/E is the mean of the top- and bottom-wall values (they differ only by the inertia of the bulk).
-With M_j = max(s_0..s_j) the running maximum, p_j its (first) index and m_j = min(s_0..s_{p_j}) the lowest
-value before that maximum, the threshold at sample j is
+With M_j = max(s_0..s_j) the running maximum and p_j its (first) index, the threshold at sample j is
 
-    thr_j = max(drop_frac * |M_j|,  floor),   floor = abs_threshold  if given,  else  noise_k * noise
+    thr_j = max(drop_frac * |M_j|, floor),   floor = abs_threshold  if given,  else  noise_k * noise
 
 and the first drop is the first j with
 
     M_j - s_j > thr_j      (the stress fell from its running maximum by more than the threshold)
-    M_j - m_j > thr_j      (and that maximum rose above what came before it by more than the threshold)
+    M_j - s_0 > thr_j      (after rising from its first value by more than the threshold)
+    gamma_j > after        (past the start: the slip of frictional stress left by the relaxation)
 
 holding for `min_drop_samples` consecutive samples. The yield point is p_j, the running maximum before
 that drop: gamma* = gamma[p], sigma*_xy/E = s[p], sigma*_yy/E = mean wall sigma_yy/E at p.
 
-Why these pieces:
-- drop_frac (default 0.05): a drop is a relative event, and the stress level varies by orders of
-  magnitude with mu (paper Fig. 4a); 5 % sits above the slow ~1-2 % wander of a gliding plateau in small
-  systems and well below the drops at yield (tens of % at mu = 0).
-- noise floor (default noise_k = 10 times the noise): near zero stress (start of the run, mu = 0 where the
-  Peierls stress is ~1e-5 E) the relative test alone would fire on fluctuations. The noise is estimated
-  from the early part of the run (first noise_window of the samples, at least noise_min_points) as the
-  robust scale of second differences, 1.4826*MAD(diff2)/sqrt(6): a straight or gently curved rise has
-  second differences ~0, white noise of std sigma has std sqrt(6)*sigma, and the median ignores a drop
-  or spike inside the window. The largest drawdown of N white-noise samples grows like the range,
-  ~6.5 sigma for N = 1e3, ~7.7 sigma for N = 1e4, so k = 10 keeps pure noise from reading as a yield.
-- the rise condition: a drop counts only after a loading at least as large; the very start of a run
-  (stress ~0, possibly dipping first, as the mu = 0 runs do) has nothing to yield from.
-- min_drop_samples (default 1): the paper's "first drop"; raise it to ignore single-sample glitches.
+A deck records its rule in log.lammps ('Yield rule: yield_drop D yield_floor F yield_after A', A in strain);
+yield_rule_of_case reads it back, so a case is analysed with the rule it ran with. The defaults below serve
+series without a deck rule: a 5 % drop above a floor of 10 times the noise of the early series, estimated
+as the robust scale of second differences, 1.4826*MAD(diff2)/sqrt(6) (a straight or gently curved rise has
+second differences ~0, white noise of std sigma has std sqrt(6)*sigma; the largest drawdown of N white-noise
+samples is ~6.5 sigma for N = 1e3, ~7.7 sigma for N = 1e4, so k = 10 keeps pure noise from reading as a
+yield). Every yield point reports its drop and drop/noise.
 
 No drop found -> None ("no yield"); fewer than min_points (default 8) usable samples -> None as well.
 CLI:  /usr/bin/python3 -m analysis.yield_point runs/case/shear.csv [--drop-frac 0.05 ...]  (prints JSON)
