@@ -23,7 +23,7 @@ from .yield_point import find_yield, yield_rule_of_case
 
 ALPHAS = (0.91, 0.93, 0.95, 0.97, 0.99)
 MUS = (0.0, 1e-3, 0.01)
-RATES = (0.0706, 0.03, 0.01, 3e-3, 1e-3)      # the first one relaxes; 1e-3 is the paper's rate
+RATES = (0.0706, 0.01, 3e-3, 1e-3)            # the first one relaxes; 1e-3 is the paper's rate
 JUMP_RATES = (0.0706, 1e-3)                   # mu = 0 also sheared with the paper's velocity jump
 PAPER_RATE = 1e-3
 # strain cap per mu: a few Peierls periods past the first drop seen in exploratory runs (alpha = 0.93:
@@ -72,7 +72,10 @@ def case_result(case_dir):
         return None
     s = read_series(case_dir / "shear.csv")
     sxy, syy = wall_mean(s)
-    rule = yield_rule_of_case(case_dir)
+    # the deck's rule; a jump-start case sheared to a fixed strain is judged by the same rule
+    rule = yield_rule_of_case(case_dir) or {"drop_frac": float(RULE["yield_drop"]),
+                                            "abs_threshold": float(RULE["yield_floor"]),
+                                            "after": float(RULE["yield_after"])}
     yp = find_yield(s["gamma"], sxy, syy, **rule)
     return {"steps": done.get("shear_steps"), "samples": len(s), "yield": yp, "rule": rule,
             "max_sxy": float(sxy.max()) if len(sxy) else float("nan")}

@@ -86,7 +86,7 @@ DEFAULT_MUS = (0.0, 1e-4, 1e-3, 3e-3, 0.01, 0.03, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5
 
 CLASS_GLIDE, CLASS_BREAK, CLASS_NOYIELD = "glide", "breakage", "no-yield"
 # thresholds per lattice column (module docstring): contact ends changed per column, hexatic disorder per column
-SMALL_MU_RATE = 3e-3    # 1/s, the 'paper' preset's rate at mu <= 0.01 (docs/reproduction.md: rate convergence)
+SMALL_MU_RATE = 1e-3    # 1/s, the 'paper' preset's rate at mu <= 0.01: the paper's own (docs/reproduction.md: rate convergence)
 CLASSIFIER_DEFAULTS = dict(dz_threshold=0.5, psi6_threshold=0.2)
 ZBAR_STRAIN = 0.13      # Fig. 2: structures and Zbar compared at gamma ~ 0.13
 

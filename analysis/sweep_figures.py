@@ -205,6 +205,26 @@ def plot_muc(out, rows=None, png=None):
     return png
 
 
+def plot_no_yield(out, rows, png):
+    """sigma_xy/E against gamma for every dislocated case without a first drop (None when there is none), so that
+    each 'no yield' can be judged from its curve."""
+    rows = [r for r in rows if r.get("dislocation", "yes") == "yes" and r.get("sigma_xy_star_over_E") is None]
+    if not rows:
+        return None
+    n = len(rows)
+    fig, axes = plt.subplots(n, 1, figsize=(7, 1.9 * n), squeeze=False, constrained_layout=True)
+    for ax, r in zip(axes[:, 0], rows):
+        s = _series(out, r)
+        if s is not None:
+            ax.plot(s["gamma"], wall_mean(s)[0], lw=0.8)
+        ax.set_title(f"{r['case']}: no drop above the threshold", fontsize=8)
+        ax.set_ylabel(r"$\sigma_{xy}/E$", fontsize=8)
+    axes[-1, 0].set_xlabel(r"$\gamma$")
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return png
+
+
 def make_all(out, csv_path=None):
     out = Path(out)
     rows = _rows(out, csv_path)
@@ -213,5 +233,6 @@ def make_all(out, csv_path=None):
     written = [plot_fig2b(out, rows, fdir / "fig2b_zbar.png"),
                plot_fig3(out, rows, fdir / "fig3_alpha0.93.png"),
                plot_fig4(out, rows, fdir / "fig4_yield.png"),
-               plot_muc(out, rows, fdir / "muc_vs_alpha.png")]
+               plot_muc(out, rows, fdir / "muc_vs_alpha.png"),
+               plot_no_yield(out, rows, fdir / "no_yield.png")]
     return [p for p in written if p is not None]
