@@ -8,8 +8,10 @@
    sigma_yy > 0; sigma_xy > 0 when the medium resists the top wall moving in +x:
      top:    sigma_xy = -Fx/A,  sigma_yy = +Fy/A
      bottom: sigma_xy = +Fx/A,  sigma_yy = -Fy/A
-   The forces are summed by an internal fix that runs before every fix defined
-   after this compute, so constraints on the walls do not hide them.
+   The forces are summed by an internal fix (STRESS/WALL/STORE) at the
+   pre_reverse stage, before any fix acts in post_force, so constraints on the
+   walls (setforce, aveforce, move) do not hide them wherever they are defined.
+   The compute's group must be all: the walls are the two group arguments.
 ------------------------------------------------------------------------- */
 
 #include "compute_stress_wall.h"
@@ -25,10 +27,6 @@
 #include <cstring>
 
 using namespace LAMMPS_NS;
-using namespace FixConst;
-
-// fixes allowed to act in post_force before the store: they leave fx, fy alone
-static const char *const HARMLESS_POST_FORCE[] = {"enforce2d", "store/force"};
 
 ComputeStressWall::ComputeStressWall(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), thickness(0.0), modulus(1.0), store(nullptr)
@@ -36,6 +34,9 @@ ComputeStressWall::ComputeStressWall(LAMMPS *lmp, int narg, char **arg) :
   if (narg < 7)
     error->all(FLERR, "Illegal compute stress/wall command: expected "
                "'compute ID all stress/wall bottom-group top-group thickness d [modulus E]'");
+  if (igroup != group->find("all"))
+    error->all(FLERR, "Compute stress/wall: its group must be all, not {} (the walls are its two group "
+               "arguments)", arg[1]);
   if (group->find(arg[3]) < 0) error->all(FLERR, "Compute stress/wall: bottom wall group {} does not exist", arg[3]);
   if (group->find(arg[4]) < 0) error->all(FLERR, "Compute stress/wall: top wall group {} does not exist", arg[4]);
   if (strcmp(arg[3], arg[4]) == 0) error->all(FLERR, "Compute stress/wall: bottom and top wall groups must differ");
@@ -65,8 +66,20 @@ ComputeStressWall::ComputeStressWall(LAMMPS *lmp, int narg, char **arg) :
   id_bottom = arg[3];
   id_top = arg[4];
   id_store = std::string(id) + "_STORE";
-  store = dynamic_cast<FixStressWallStore *>(
-      modify->add_fix(id_store + " all STRESS/WALL/STORE " + arg[3] + " " + arg[4]));
+  modify->add_fix(id_store + " all STRESS/WALL/STORE " + arg[3] + " " + arg[4]);
+  store = find_store();
+}
+
+// the internal fix under id_store; an error if it was deleted or another fix took its ID
+FixStressWallStore *ComputeStressWall::find_store()
+{
+  const int istore = modify->find_fix(id_store);
+  if (istore < 0) error->all(FLERR, "Compute stress/wall: its internal fix {} was deleted", id_store);
+  auto found = dynamic_cast<FixStressWallStore *>(modify->fix[istore]);
+  if (found == nullptr)
+    error->all(FLERR, "Compute stress/wall: fix {} is a fix {}, not its internal STRESS/WALL/STORE fix",
+               id_store, modify->fix[istore]->style);
+  return found;
 }
 
 ComputeStressWall::~ComputeStressWall()
@@ -77,9 +90,7 @@ ComputeStressWall::~ComputeStressWall()
 
 void ComputeStressWall::init()
 {
-  const int istore = modify->find_fix(id_store);
-  if (istore < 0) error->all(FLERR, "Compute stress/wall: its internal fix {} was deleted", id_store);
-  store = dynamic_cast<FixStressWallStore *>(modify->fix[istore]);
+  store = find_store();
 
   // an atom in both walls would be summed into one of them only
   const int bottombit = group->bitmask[group->find(id_bottom)];
@@ -91,20 +102,12 @@ void ComputeStressWall::init()
   if (nboth > 0)
     error->all(FLERR, "Compute stress/wall: {} atoms belong to both wall groups {} and {}", nboth, id_bottom,
                id_top);
-
-  for (int i = 0; i < istore; i++) {
-    if (!(modify->fmask[i] & POST_FORCE)) continue;
-    bool harmless = false;
-    for (const char *s : HARMLESS_POST_FORCE) harmless = harmless || strcmp(modify->fix[i]->style, s) == 0;
-    if (!harmless)
-      error->all(FLERR, "Compute stress/wall must be defined before fix {} ({}), which changes forces "
-                 "before the wall forces are stored", modify->fix[i]->id, modify->fix[i]->style);
-  }
 }
 
 void ComputeStressWall::compute_vector()
 {
   invoked_vector = update->ntimestep;
+  store = find_store();    // the fix may have been replaced since init (a compute invoked between runs)
   if (store->stored_step != update->ntimestep)
     error->all(FLERR, "Compute stress/wall: no wall forces stored on step {} (invoke it during a run)",
                update->ntimestep);

@@ -28,6 +28,7 @@ class ComputeStressWall : public Compute {
   double thickness, modulus;
   std::string id_bottom, id_top, id_store;
   class FixStressWallStore *store;
+  class FixStressWallStore *find_store();
 };
 
 }    // namespace LAMMPS_NS

@@ -1,8 +1,11 @@
 #include "fix_stress_wall_store.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "error.h"
+#include "force.h"
 #include "group.h"
+#include "memory.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
@@ -10,7 +13,7 @@ using namespace FixConst;
 
 // arguments: ID all STRESS/WALL/STORE bottom-group top-group
 FixStressWallStore::FixStressWallStore(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), wall_force{0.0, 0.0, 0.0, 0.0}, stored_step(-1)
+    Fix(lmp, narg, arg), wall_force{0.0, 0.0, 0.0, 0.0}, stored_step(-1), nmax(0), fxy(nullptr)
 {
   if (narg != 5) error->all(FLERR, "Illegal fix STRESS/WALL/STORE command (internal to compute stress/wall)");
   const int ibottom = group->find(arg[3]);
@@ -18,33 +21,79 @@ FixStressWallStore::FixStressWallStore(LAMMPS *lmp, int narg, char **arg) :
   if (ibottom < 0 || itop < 0) error->all(FLERR, "Fix STRESS/WALL/STORE: wall group not found");
   bottombit = group->bitmask[ibottom];
   topbit = group->bitmask[itop];
+  comm_reverse = 2;
+}
+
+FixStressWallStore::~FixStressWallStore()
+{
+  memory->destroy(fxy);
 }
 
 int FixStressWallStore::setmask()
 {
-  return POST_FORCE;
+  return PRE_REVERSE;
 }
 
-void FixStressWallStore::setup(int vflag)
+void FixStressWallStore::setup_pre_reverse(int eflag, int vflag)
 {
-  post_force(vflag);
+  pre_reverse(eflag, vflag);
 }
 
-void FixStressWallStore::post_force(int /*vflag*/)
+// Called before LAMMPS sums the ghost atoms' forces into their owners (with newton on). A copy of (fx, fy)
+// is summed here with the same reverse communication (same swaps, same order of additions), so the sums
+// equal, bit for bit, those of atom->f after the reverse communication, before any fix's post_force.
+void FixStressWallStore::pre_reverse(int /*eflag*/, int /*vflag*/)
 {
   const double *const *f = atom->f;
-  const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
+  const int nall = nlocal + (force->newton ? atom->nghost : 0);
+  if (atom->nmax > nmax) {
+    memory->destroy(fxy);
+    nmax = atom->nmax;
+    memory->create(fxy, nmax, 2, "stress/wall/store:fxy");
+  }
+  for (int i = 0; i < nall; i++) {
+    fxy[i][0] = f[i][0];
+    fxy[i][1] = f[i][1];
+  }
+  if (force->newton) comm->reverse_comm_fix(this, 2);
+
+  const int *mask = atom->mask;
   double sum[4] = {0.0, 0.0, 0.0, 0.0};
   for (int i = 0; i < nlocal; i++) {
     if (mask[i] & bottombit) {
-      sum[0] += f[i][0];
-      sum[1] += f[i][1];
+      sum[0] += fxy[i][0];
+      sum[1] += fxy[i][1];
     } else if (mask[i] & topbit) {
-      sum[2] += f[i][0];
-      sum[3] += f[i][1];
+      sum[2] += fxy[i][0];
+      sum[3] += fxy[i][1];
     }
   }
   for (int k = 0; k < 4; k++) wall_force[k] = sum[k];
   stored_step = update->ntimestep;
+}
+
+int FixStressWallStore::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) {
+    buf[m++] = fxy[i][0];
+    buf[m++] = fxy[i][1];
+  }
+  return m;
+}
+
+void FixStressWallStore::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    fxy[j][0] += buf[m++];
+    fxy[j][1] += buf[m++];
+  }
+}
+
+double FixStressWallStore::memory_usage()
+{
+  return 2.0 * nmax * sizeof(double);
 }

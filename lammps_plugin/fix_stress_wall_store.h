@@ -1,7 +1,9 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   fix STRESS/WALL/STORE: internal to compute stress/wall. Sums the pair
-   forces on the two wall groups right after the force computation, before
-   any later-defined fix (setforce, aveforce, move) overwrites them.
+   fix STRESS/WALL/STORE: internal to compute stress/wall. Sums the
+   interaction forces on the two wall groups at the pre_reverse stage, after
+   the pair (and any bonded or kspace) forces are computed and before any fix
+   acts in post_force, so no fix (setforce, aveforce, move, ...) can change
+   them first, wherever it is defined.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -20,9 +22,13 @@ namespace LAMMPS_NS {
 class FixStressWallStore : public Fix {
  public:
   FixStressWallStore(class LAMMPS *, int, char **);
+  ~FixStressWallStore() override;
   int setmask() override;
-  void setup(int) override;
-  void post_force(int) override;
+  void setup_pre_reverse(int, int) override;
+  void pre_reverse(int, int) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  double memory_usage() override;
 
   // local sums {Fx, Fy} on the bottom wall, then on the top wall
   double wall_force[4];
@@ -30,6 +36,8 @@ class FixStressWallStore : public Fix {
 
  private:
   int bottombit, topbit;
+  int nmax;
+  double **fxy;    // per-atom copy of (fx, fy), owned and ghost atoms, summed like atom->f
 };
 
 }    // namespace LAMMPS_NS

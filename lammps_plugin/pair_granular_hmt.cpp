@@ -33,7 +33,6 @@
 #include "domain.h"
 #include "error.h"
 #include "fix.h"
-#include "fix_dummy.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "math_special.h"
@@ -78,7 +77,7 @@ constexpr int PairGranularHMT::SIZE_HISTORY;
 
 PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
     Pair(lmp), youngs(0.0), restitution(0.0), poisson(0.0), friction(0.0), kn(0.0), kt(0.0),
-    damp_coeff(0.0), dt(update->dt), kernel_avx2(false), maxrad(nullptr), fix_dummy(nullptr), fix_history(nullptr)
+    damp_coeff(0.0), dt(update->dt), kernel_avx2(false), maxrad(nullptr), fix_history(nullptr)
 {
   single_enable = 0;
   no_virial_fdotr_compute = 1;
@@ -87,7 +86,7 @@ PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
 
   // placeholder for the history fix, replaced in init_style(): keeps that fix at
   // the position of the pair_style command in the fix list (as stock does)
-  fix_dummy = (FixDummy *) modify->add_fix(std::string(DUMMY_ID) + " all DUMMY");
+  modify->add_fix(std::string(DUMMY_ID) + " all DUMMY");
 }
 
 /* ---------------------------------------------------------------------- */

@@ -51,7 +51,6 @@ class PairGranularHMT : public Pair {
   bool kernel_avx2;   // contact kernel compiled for AVX2 (else the baseline one)
 
   double *maxrad;     // per-type largest radius (for the cutoffs)
-  class FixDummy *fix_dummy;
   class FixNeighHistory *fix_history;
 
   void allocate();

@@ -1,7 +1,7 @@
 """compute stress/wall: {sigma_xy, sigma_yy} of the top wall, then of the bottom wall, as sigma/E.
 
 Reference: stock `fix store/force` (defined before the wall constraints, so it sees the pair forces before
-setforce/aveforce change them) reduced with `compute reduce sum` over each wall group, divided by L*d*E with the
+setforce/aveforce change them; the compute itself sees them wherever it is defined) reduced with `compute reduce sum` over each wall group, divided by L*d*E with the
 signs of the compute's header comment:
     top:    sigma_xy = -Fx/A,  sigma_yy = +Fy/A        bottom: sigma_xy = +Fx/A,  sigma_yy = -Fy/A
 """
@@ -121,18 +121,43 @@ def base():
     return lattice_script(6, 4, d=D) + model_script(d=D, E=E)
 
 
-@pytest.mark.parametrize("fix_line,message", [
-    ("fix hold top setforce NULL 0.0 NULL", "Compute stress/wall must be defined before fix hold (setforce)"),
-    ("fix rigid top aveforce 0.0 NULL NULL", "Compute stress/wall must be defined before fix rigid (aveforce)"),
-])
-def test_error_defined_after_constraint(tmp_path, fix_line, message):
-    script = base() + f"""fix move_top top nve
-{fix_line}
-compute walls all stress/wall bottom top thickness {D} modulus {E}
-thermo_style custom step c_walls[1]
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_defined_after_the_constraints_still_sees_the_pair_forces(tmp_path, nprocs):
+    """The wall forces are summed before any fix's post_force: a compute defined after setforce/aveforce on the
+    top wall equals the store/force reference defined before them (to the rounding of the division by L*d*E) (regression: this used to be
+    an error, and a whitelist of fix styles decided which earlier fixes were allowed)."""
+    reference = "\n".join(ln for ln in REFERENCE.splitlines()
+                          if not ln.startswith(("compute walls", "thermo_style"))) + "\n"
+    late = f"compute walls all stress/wall bottom top thickness {D} modulus {E}\n"
+    script = (("processors 2 1 1\n" if nprocs == 2 else "") + lattice_script(NX, NY, d=D) + model_script(d=D, E=E)
+              + reference + RELAX.format(relax=0).replace("run 0\n", "") + late
+              + "thermo_style custom step lx c_walls[1] c_walls[2] c_walls[3] c_walls[4] c_fxt c_fyt c_fxb c_fyb "
+                "c_fyt_after\nthermo_modify format float %.17g\nrun 1000\n")
+    rows = thermo_rows(run_script(script, tmp_path, nprocs=nprocs, timeout=120).stdout)
+    assert len(rows) == 11
+    for row in rows[1:]:
+        assert row["c_fyt_after"] == 0.0          # setforce did zero the top wall's fy before the late reduction
+        g, x = got(row), expected(row)
+        assert np.all(np.abs(g - x) <= 1e-10 * np.abs(x)), (row["Step"], g, x)
+        assert got(row)[1] > 1e-3
+
+
+def test_error_group_not_all(tmp_path):
+    """The compute's group is not a silent no-op: anything but all is an error naming it."""
+    expect_error(base() + f"compute walls bulk stress/wall bottom top thickness {D} modulus {E}\n", tmp_path,
+                 ["Compute stress/wall: its group must be all, not bulk"])
+
+
+def test_error_internal_fix_replaced(tmp_path):
+    """Another fix under the internal fix's ID is an error, not a null dereference (regression: a crash)."""
+    script = base() + f"""compute walls all stress/wall bottom top thickness {D} modulus {E}
+unfix walls_STORE
+fix walls_STORE all nve
+thermo_style custom step c_walls[2]
 run 0
 """
-    expect_error(script, tmp_path, [message])
+    expect_error(script, tmp_path, ["Compute stress/wall: fix walls_STORE is a fix nve, not its internal "
+                                    "STRESS/WALL/STORE fix"])
 
 
 def test_enforce2d_and_store_force_before_are_fine(tmp_path):
