@@ -1,8 +1,12 @@
-// Registers the plugin's styles with LAMMPS ("plugin load dislocationplugin.so").
+// Registers the plugin's styles with LAMMPS ("plugin load dislocationplugin.so"), and makes the output of this
+// LAMMPS instance line-buffered so that its error messages are not lost (see make_output_line_buffered).
 
+#include "lammps.h"
 #include "lammpsplugin.h"
+#include "universe.h"
 #include "version.h"
 
+#include <cstdio>
 #include <cstring>
 
 #include "compute_coord_mean.h"
@@ -43,11 +47,34 @@ void add(lammpsplugin_regfunc reg, void *lmp, void *handle, const char *style, c
   plugin.handle = handle;
   (*reg)(&plugin, lmp);
 }
+
+// LAMMPS 29Sep2021 prints an error (Error::one, Error::all) to the screen and the log file and then, for an
+// error on one rank or in a multi-partition run, calls MPI_Abort, which ends the processes without flushing
+// their stdio buffers. Redirected to a file, stdout is block-buffered, and so are the log files: the message
+// never reaches them, and only Open MPI's MPI_ABORT banner is seen. Line-buffered, each message line is
+// written out as it is printed. Applies to the files open when the plugin is loaded (the deck loads it right
+// after its `log` command); a later `log` command opens a fully buffered file again.
+void line_buffered(FILE *fp)
+{
+  if (fp != nullptr) setvbuf(fp, nullptr, _IOLBF, BUFSIZ);
+}
+
+void make_output_line_buffered(LAMMPS *lmp)
+{
+  line_buffered(stdout);
+  line_buffered(lmp->screen);
+  line_buffered(lmp->logfile);
+  if (lmp->universe != nullptr) {
+    line_buffered(lmp->universe->uscreen);
+    line_buffered(lmp->universe->ulogfile);
+  }
+}
 }    // namespace
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto reg = (lammpsplugin_regfunc) regfunc;
+  make_output_line_buffered(static_cast<LAMMPS *>(lmp));
   add(reg, lmp, handle, "fix", "dislocation/lattice", "dislocated hexagonal bicrystal between wall rows",
       (void *) &fix_creator<FixDislocationLattice>);
   add(reg, lmp, handle, "fix", "STRESS/WALL/STORE", "internal: wall forces for compute stress/wall",
