@@ -4,12 +4,19 @@ import pytest
 
 from analysis.lammps_run import run_case
 
-# (variable, value, text the error must contain)
+# (variable, value, texts the error must contain). Every numeric variable is checked for its range and for
+# finiteness by the deck (inputs/include/check_params.lmp) before LAMMPS uses it; geometry that fix
+# dislocation/lattice would reject fails there first, with the variable's name.
 BAD = [
     ("mu", "-0.1", "deck variable mu = -0.1 must be >= 0"),
     ("mu", "abc", "Variable mu_must_be_a_number"),
+    ("mu", "nan", "Variable mu_must_be_a_number"),
+    ("mu", "inf", "Variable mu_must_be_a_number"),
+    ("mu", "1e400", "deck variable mu = 1e400 is not a finite number"),
     ("E", "0", "deck variable E = 0 must be > 0"),
-    ("nu", "0.5", "deck variable nu = 0.5 must lie in (-1, 0.5)"),
+    ("E", "-1e400", "deck variable E = -1e400 is not a finite number"),
+    ("nu", "0.6", "deck variable nu = 0.6 must lie in (-1, 0.5]"),
+    ("nu", "-1", "deck variable nu = -1 must lie in (-1, 0.5]"),
     ("e", "1.5", "deck variable e = 1.5 must lie in (0, 1]"),
     ("e", "0", "deck variable e = 0 must lie in (0, 1]"),
     ("dt", "-1e-6", "deck variable dt = -1e-6 must be > 0"),
@@ -17,12 +24,16 @@ BAD = [
     ("rate", "0", "deck variable rate = 0 must be > 0"),
     ("rate", "fast", "Variable rate_must_be_a_number"),
     ("strain", "-1", "deck variable strain = -1 must be > 0"),
-    ("relax_steps", "-5", "deck variable relax_steps = -5 must be >= 0"),
-    ("relax_steps", "1e3", "Expected integer parameter instead of '1e3'"),
-    ("out_every", "0", "deck variable out_every = 0 must be >= 1"),
+    ("relax_steps", "-5", "deck variable relax_steps = -5 must be an integer >= 0"),
+    ("relax_steps", "1e3", "Expected integer parameter instead of '1e3'", "relax_steps_must_be_an_integer"),
+    ("relax_min", "-1", "deck variable relax_min = -1 must be an integer >= 0"),
+    ("out_every", "0", "deck variable out_every = 0 must be an integer >= 1"),
+    ("out_every", "2.5", "Expected integer parameter instead of '2.5'", "out_every_must_be_an_integer"),
     ("snap_strain", "0", "deck variable snap_strain = 0 must be > 0"),
     ("skin", "0", "deck variable skin = 0 must be > 0"),
-    ("restart_every", "-1", "deck variable restart_every = -1 must be >= 0"),
+    ("restart_every", "-1", "deck variable restart_every = -1 must be an integer >= 0"),
+    ("relax_tol_ke", "0", "deck variable relax_tol_ke = 0 must be > 0"),
+    ("relax_tol_sxy", "-1", "deck variable relax_tol_sxy = -1 must be > 0"),
     ("damping", "bogus", "deck variable damping = bogus must be paper or restitution"),
     ("dislocation", "maybe", "deck variable dislocation = maybe must be yes or no"),
     ("resume", "perhaps", "deck variable resume = perhaps must be yes or no"),
@@ -31,10 +42,15 @@ BAD = [
     ("yield_drop", "1.5", "deck variable yield_drop = 1.5 must lie in (0, 1)"),
     ("post_yield", "0", "deck variable post_yield = 0 must be > 0"),
     ("yield_after", "-1", "deck variable yield_after = -1 must be >= 0"),
-    ("Nx", "1", "Fix dislocation/lattice: Nx = 1 must be >= 2"),
-    ("Nx", "2.5", "Expected integer parameter instead of '2.5'"),
-    ("Ny", "7", "Fix dislocation/lattice: Ny = 7 must be even and >= 4"),
-    ("alpha", "0.5", "Fix dislocation/lattice: alpha = 0.5 outside [0.8, 1.0]"),
+    ("on_error", "ignore", "deck variable on_error = ignore must be quit or next"),
+    # geometry: the deck's check, not the fix's error
+    ("Nx", "1", "deck variable Nx = 1 must be an integer >= 2"),
+    ("Nx", "2.5", "Expected integer parameter instead of '2.5'", "Nx_must_be_an_integer"),
+    ("Ny", "7", "deck variable Ny = 7 must be an even integer >= 4"),
+    ("Ny", "2", "deck variable Ny = 2 must be an even integer >= 4"),
+    ("Ny", "8.0", "Expected integer parameter instead of '8.0'", "Ny_must_be_an_integer"),
+    ("alpha", "0.5", "deck variable alpha = 0.5 must lie in [0.8, 1.0]"),
+    ("alpha", "1.01", "deck variable alpha = 1.01 must lie in [0.8, 1.0]"),
     ("alpha", "x", "Variable alpha_must_be_a_number"),
     ("d", "-1e-3", "deck variable d = -1e-3 must be > 0"),
     ("rho", "0", "deck variable rho = 0 must be > 0"),
@@ -43,18 +59,40 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("name,value,message", BAD, ids=[f"{n}={v}" for n, v, _ in BAD])
+@pytest.mark.parametrize("name,value,message", [(b[0], b[1], b[2:]) for b in BAD], ids=[f"{b[0]}={b[1]}" for b in BAD])
 def test_bad_deck_variable_is_rejected(tmp_path, name, value, message):
     proc = run_case(tmp_path, check=False, **{"Nx": 10, "Ny": 6, "relax_steps": 100, "rate": 1.0,
                                               "strain": 0.001, name: value})
     out = proc.stdout + proc.stderr
     assert proc.returncode == 1, (proc.returncode, out[-1500:])
-    assert "ERROR" in out and message in out, out[-1500:]
+    assert "ERROR" in out and all(m in out for m in message), out[-1500:]
+    assert "Fix dislocation/lattice:" not in out          # the deck's check came first
+    if name != "plugin":                                  # the case's own log has the message too
+        log = (tmp_path / "log.lammps").read_text()
+        assert all(m in log for m in message), log[-1500:]
     assert not (tmp_path / "done.json").exists()
     assert not (tmp_path / "shear.csv").exists()
+
+
+def test_nu_one_half_is_accepted(tmp_path):
+    """nu = 0.5 (incompressible) is in the range of the pair styles, and now of the deck."""
+    proc = run_case(tmp_path, check=False, Nx=10, Ny=6, relax_steps=100, rate=1.0, strain=0.001, nu=0.5,
+                    pair="granular/hmt")
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-1500:]
+    assert (tmp_path / "done.json").exists()
+
+
+def test_on_error_next_returns_without_an_error_exit(tmp_path):
+    """on_error next (the sweep's driver): the deck prints the error and returns; nothing is simulated."""
+    proc = run_case(tmp_path, check=False, Nx=10, Ny=6, nu=0.7, on_error="next")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-1500:]
+    assert "ERROR: deck variable nu = 0.7 must lie in (-1, 0.5]" in out
+    assert not (tmp_path / "relax.csv").exists()
 
 
 def test_resume_without_restart_file_is_rejected(tmp_path):
     proc = run_case(tmp_path, check=False, Nx=10, Ny=6, resume="yes", restart_file=tmp_path / "missing.restart")
     out = proc.stdout + proc.stderr
     assert proc.returncode == 1 and "ERROR" in out and "missing.restart" in out, out[-1500:]
+    assert "deck variable restart_file" in out and "does not exist (resume yes)" in out

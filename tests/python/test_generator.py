@@ -93,7 +93,8 @@ def run_pair(tmp, nx, ny, alpha, dislocation=True, relax_steps=None, out_every=1
     over.update(relax_steps=steps, out_every=out_every)
     tail = relaxation() if relax_steps else ""
     pdir, ddir = tmp / "plugin", tmp / "data"
-    run_script(variables(pdir, **over) + f"include {ROOT / 'inputs/include/geometry.lmp'}\n" + CONFIG_DUMP + tail,
+    run_script(variables(pdir, **over) + "plugin load ${plugin}\n"     # the deck loads it before geometry.lmp
+               + f"include {ROOT / 'inputs/include/geometry.lmp'}\n" + CONFIG_DUMP + tail,
                pdir, timeout=300)
     ddir.mkdir(parents=True, exist_ok=True)
     write_data(ddir / "conf.data", nx, ny, alpha, D, RHO, dislocation)

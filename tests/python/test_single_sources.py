@@ -1,0 +1,122 @@
+"""One source of truth per fact: each test parses every copy of one fact and fails when a copy drifts.
+
+    Tsuji's kappa(e) polynomial  inputs/include/model.lmp (twice, and its derivative), pair_granular_hmt.cpp,
+                                 analysis/force_law.py (KAPPA_COEFFS, the reference)
+    the case CSV columns         inputs/include/outputs.lmp (header, row, thermo), analysis/series.py; relax.lmp and
+                                 shear.lmp use the row variable, never a copy of it
+    the atom types               inputs/include/geometry.lmp, analysis/atom_types.py, fix dislocation/lattice's
+                                 defaults
+    the parameter ranges         inputs/include/check_params.lmp against the checks of the styles that take them
+"""
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+INC = ROOT / "inputs" / "include"
+PLUGIN = ROOT / "lammps_plugin"
+
+from analysis import atom_types, force_law, series  # noqa: E402
+
+
+def lmp_poly(expr, var):
+    """Coefficients {power: value} of a LAMMPS polynomial such as 1.2728-4.2783*v_e+11.087*v_e^2."""
+    out = {}
+    for m in re.finditer(rf"([+-]?\s*[\d.]+(?:e[+-]?\d+)?)(\*v_{var}(?:\^(\d+))?)?", expr.replace(" ", "")):
+        power = 0 if not m[2] else int(m[3] or 1)
+        out[power] = float(m[1])
+    return out
+
+
+def cpp_poly(expr, var):
+    """Coefficients {power: value} of 1.2728 - 4.2783 * cor + 11.087 * square(cor) + ... powint(cor, 4)."""
+    out = {}
+    term = (rf"([+-]?\s*[\d.]+)\s*(?:\*\s*(?:({var})|square\(({var})\)|cube\(({var})\)|"
+            rf"powint\(\s*{var}\s*,\s*(\d+)\s*\)))?")
+    for m in re.finditer(term, expr):
+        power = 1 if m[2] else 2 if m[3] else 3 if m[4] else int(m[5]) if m[5] else 0
+        out[power] = float(re.sub(r"\s", "", m[1]))
+    return out
+
+
+def reference():
+    return {k: c for k, c in enumerate(force_law.KAPPA_COEFFS)}
+
+
+def test_tsuji_coefficients_agree():
+    ref = reference()
+    model = (INC / "model.lmp").read_text()
+    target = re.search(r"variable kappa_target equal \"\(([^)]*)\)", model)[1]
+    newton = re.search(r"v_e_pair-\(\(([^)]*)\)-v_kappa_target\)/\(([^)]*)\)", model)
+    cpp = (PLUGIN / "pair_granular_hmt.cpp").read_text()
+    pair = re.search(r"damp_coeff = (.*?);", cpp, re.S)[1]
+    copies = {"model.lmp kappa_target": lmp_poly(target, "e"), "model.lmp Newton step": lmp_poly(newton[1], "e_pair"),
+              "pair_granular_hmt.cpp": cpp_poly(pair, "cor")}
+    for where, coeffs in copies.items():
+        assert coeffs == ref, where
+    derivative = lmp_poly(newton[2], "e_pair")
+    assert derivative.keys() == {k - 1 for k in ref if k}
+    for k, c in derivative.items():
+        assert c == pytest.approx((k + 1) * ref[k + 1], rel=1e-12), f"model.lmp derivative, e^{k}"
+
+
+def test_the_parsers_see_a_drift():
+    assert lmp_poly("1.2728-4.2783*v_e+11.087*v_e^2", "e") == {0: 1.2728, 1: -4.2783, 2: 11.087}
+    assert cpp_poly("1.2728 - 4.2783 * cor + 11.087 * square(cor) - 22.348 * cube(cor) + 27.467 * powint(cor, 4)",
+                    "cor") == {0: 1.2728, 1: -4.2783, 2: 11.087, 3: -22.348, 4: 27.467}
+    assert lmp_poly("1.2728-4.2784*v_e", "e") != {0: 1.2728, 1: -4.2783}
+
+
+def test_csv_columns_have_one_source():
+    out = (INC / "outputs.lmp").read_text()
+    header = re.search(r'^variable series_header string "([^"]+)"', out, re.M)[1].split(",")
+    row = re.search(r"""^variable series_row string '"([^"]+)"'""", out, re.M)[1].split(",")
+    thermo = re.search(r"^thermo_style custom (.*)$", out, re.M)[1].split()
+    names = [m[1] or m[2] for m in (re.fullmatch(r"\$\((?:(step)|v_(\w+)(?::%\.10g)?)\)", f) for f in row)]
+    assert names == header
+    assert [t[2:] if t.startswith("v_") else t for t in thermo] == header
+    assert tuple(header) == series.COLUMNS
+    for deck in ("relax.lmp", "shear.lmp"):
+        text = (INC / deck).read_text()
+        assert "$(step),$(v_" not in text, f"{deck} writes its own copy of the row"
+        assert len(re.findall(r"print\b.*\$\{series_row\}", text)) == 2, deck
+
+
+def test_atom_types_have_one_source():
+    geo = (INC / "geometry.lmp").read_text()
+    deck = {k: int(v) for k, v in re.findall(r"^variable type_(\w+)\s+equal (\d+)", geo, re.M)}
+    assert deck == {"bulk": atom_types.BULK, "bottom": atom_types.BOTTOM, "top": atom_types.TOP}
+    assert atom_types.BULK_TYPES == (atom_types.BULK,)
+    fix = (PLUGIN / "fix_dislocation_lattice.cpp").read_text()
+    defaults = {k: int(v) for k, v in re.findall(r"^\s*type_(bulk|bottom|top) = (\d+);", fix, re.M)}
+    assert defaults == deck
+    # no literal types left where the variables belong
+    assert not re.search(r"types \d|group \w+ type \d", geo)
+
+
+# (deck variable, C++ file, C++ variable): the deck's condition and the style's condition, as sets of
+# (comparison, bound), must be the same
+RANGES = [
+    ("nu", "pair_granular_hmt.cpp", "nu"),
+    ("e", "pair_granular_hmt.cpp", "e_rest"),
+    ("E", "pair_granular_hmt.cpp", "e_young"),
+    ("mu", "pair_granular_hmt.cpp", "mu"),
+    ("alpha", "fix_dislocation_lattice.cpp", "alpha"),
+    ("d", "fix_dislocation_lattice.cpp", "diameter"),
+    ("rho", "fix_dislocation_lattice.cpp", "density"),
+    ("Nx", "fix_dislocation_lattice.cpp", "nx"),
+    ("Ny", "fix_dislocation_lattice.cpp", "ny"),
+]
+CMP = r"(<=|>=|<|>)\s*(-?[\d.]+)"
+
+
+@pytest.mark.parametrize("var, source, cvar", RANGES, ids=[r[0] for r in RANGES])
+def test_parameter_ranges_agree(var, source, cvar):
+    deck = (INC / "check_params.lmp").read_text()
+    cond = re.search(rf'^if "([^"]*\$\{{{var}\}}\s*[<>][^"]*)" then "variable deck_failed', deck, re.M)[1]
+    deck_set = {(op, float(b)) for op, b in re.findall(rf"\$\{{{var}\}}\s*{CMP}", cond)}
+    cpp = (PLUGIN / source).read_text()
+    ccond = re.search(rf"if \((.*\b{cvar}\s*[<>].*?)\)\s*(?:error|\n)", cpp)[1]
+    cpp_set = {(op, float(b)) for op, b in re.findall(rf"\b{cvar}\s*{CMP}", ccond)}
+    assert deck_set and deck_set == cpp_set, (cond, ccond)
