@@ -4,13 +4,13 @@
 
 Refuses (exit 3, message on stderr) a directory without done.json: the deck writes done.json last, so a
 missing one means the case is still running, was killed, or failed. summary.json is written atomically
-(temporary file in the same directory, fsync, os.replace): a reader never sees a half-written file.
+(analysis.files): a reader never sees a half-written file.
 
 summary.json:
   case        the directory
   done        done.json as written by the deck (relax_steps, shear_steps, shear_start_step)
-  parameters  values read back from log.lammps, each only when its fully substituted command line is
-              found (Nx Ny alpha d rho dislocation E e nu mu damping dt skin out_every relax_steps
+  parameters  values read back from log.lammps (analysis.lammps_log.deck_parameters), each only when
+              its fully substituted command line is found (Nx Ny alpha d rho dislocation E e nu mu damping dt skin out_every relax_steps
               shear_steps rate strain snap_strain H natoms); missing ones are left out, and
               'parameters_missing' lists them
   yield_rule  the yield-rule parameters used (analysis.yield_point)
@@ -20,17 +20,13 @@ summary.json:
 """
 import argparse
 import json
-import math
-import os
-import re
 import sys
-import tempfile
 from pathlib import Path
-
-import numpy as np
 
 from .core import find_core
 from .dump import last_frame
+from .files import json_safe, write_json_atomic
+from .lammps_log import deck_parameters
 from .series import gamma_at_step, read_series, wall_mean
 from .yield_point import DEFAULTS, yield_report
 
@@ -40,74 +36,6 @@ PARAMETERS = ("Nx", "Ny", "alpha", "d", "rho", "dislocation", "E", "e", "nu", "m
 
 class IncompleteCase(RuntimeError):
     pass
-
-
-def _num(text):
-    v = float(text)
-    return int(v) if re.fullmatch(r"[+-]?\d+", text) else v
-
-
-def parse_log(path):
-    """Parameters of the last run recorded in a case's log.lammps (the deck appends on a rerun): read from
-    the echoed, fully substituted command lines (those without '$'). Returns a dict (missing keys absent)."""
-    lines = Path(path).read_text(errors="replace").splitlines()
-    full = [ln.strip() for ln in lines if "$" not in ln]
-    starts = [i for i, ln in enumerate(full) if re.match(r"^fix\s+\S+\s+all\s+dislocation/lattice\s", ln)]
-    if starts:
-        full = full[starts[-1]:]
-    p = {}
-    runs = []
-    for ln in full:
-        if m := re.match(r"^fix\s+\S+\s+all\s+dislocation/lattice\s+(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s+(\S+)(.*)$", ln):
-            p.update(Nx=int(m[1]), Ny=int(m[2]), alpha=float(m[3]), d=float(m[4]), rho=float(m[5]))
-            dm = re.search(r"\bdislocation\s+(yes|no)\b", m[6])
-            p["dislocation"] = dm[1] if dm else "yes"
-        elif m := re.match(r"^Fix dislocation/lattice created (\d+) atoms", ln):
-            p["natoms"] = int(m[1])
-        elif m := re.match(r"^pair_coeff\s+\*\s+\*\s+hertz/material\s+(\S+)\s+(\S+)\s+(\S+)\s+tangential\s+mindlin\s+"
-                           r"\S+\s+\S+\s+(\S+)\s+damping\s+(\S+)", ln):
-            p.update(E=float(m[1]), e_pair=float(m[2]), nu=float(m[3]), mu=float(m[4]), damping_model=m[5])
-        elif (m := re.match(r"^variable\s+e_pair\s+equal\s+(\S+)$", ln)) and "e" not in p:
-            p["e"] = float(m[1])   # first assignment: e_pair = e, before any restitution solve
-        elif m := re.match(r"^variable\s+damping_restitution\s+equal\s+([01])$", ln):
-            p["damping"] = "restitution" if m[1] == "1" else "paper"
-        elif m := re.match(r"^timestep\s+(\S+)$", ln):
-            p["dt"] = float(m[1])
-        elif m := re.match(r"^neighbor\s+(\S+)\s+bin$", ln):
-            p["skin"] = float(m[1])
-        elif m := re.match(r"^thermo\s+(\d+)$", ln):
-            p["out_every"] = int(m[1])
-        elif m := re.match(r"^variable\s+vw\s+equal\s+(\S+?)\*(\S+)$", ln):
-            p.update(rate=float(m[1]), H=float(m[2]))
-        elif m := re.match(r"^variable\s+(?:shear_steps\s+equal|shear_end\s+equal\s+\d+\+)\s*ceil\((\S+?)/\(", ln):
-            p["strain"] = float(m[1])
-        elif m := re.match(r"^variable\s+snap_every\s+equal\s+ceil\((\S+?)/\(", ln):
-            p["snap_strain"] = float(m[1])
-        elif m := re.match(r"^run\s+(\d+)(\s+upto)?", ln):
-            runs.append((int(m[1]), bool(m[2])))
-    # the deck's relaxation is 'run N'; its shear was 'run N' (older decks) and is 'run END upto' now
-    plain = [n for n, upto in runs if not upto]
-    upto = [n for n, u in runs if u]
-    if plain:
-        p["relax_steps"] = plain[0]
-    if upto:
-        p["shear_end_step"] = upto[-1]
-    elif len(plain) >= 2:
-        p["shear_steps"] = plain[1]
-    return p
-
-
-def _clean(obj):
-    """JSON-safe: numpy scalars to Python, non-finite floats to None."""
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, np.generic):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 def _series_end(series):
@@ -147,7 +75,7 @@ def summarize(case_dir, **yield_params):
     done = json.loads(done_path.read_text())
     if done.get("status") != "complete":
         raise IncompleteCase(f"{case}: done.json status is {done.get('status')!r}, not 'complete'")
-    params = parse_log(case / "log.lammps") if (case / "log.lammps").exists() else {}
+    params = deck_parameters(case / "log.lammps") if (case / "log.lammps").exists() else {}
     # done.json (written by the deck itself) is the authority on the step counts
     for key in ("relax_steps", "shear_start_step", "shear_end_step", "shear_steps"):
         if isinstance(done.get(key), (int, float)):
@@ -167,31 +95,9 @@ def summarize(case_dir, **yield_params):
         "core_shear_last_frame": _core(case / "shear.dump", shear),
         "shear_samples": int(len(shear)),
     }
-    return _clean({"case": str(case), "done": done, "parameters": params,
+    return json_safe({"case": str(case), "done": done, "parameters": params,
                    "parameters_missing": [k for k in PARAMETERS if k not in params],
                    "yield_rule": yrep["params"], "results": results})
-
-
-def write_text_atomic(text, path):
-    """Write text to path through a temporary file in the same directory, fsync and os.replace: a reader
-    sees the old file or the whole new one, never a part."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def write_json_atomic(obj, path):
-    write_text_atomic(json.dumps(obj, indent=2) + "\n", path)
 
 
 def main(argv=None):

@@ -22,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-BULK_TYPES = (1,)
-BOTTOM_TYPE = 2
-TOP_TYPE = 3
+from .atom_types import BOTTOM as BOTTOM_TYPE
+from .atom_types import BULK_TYPES
+from .atom_types import TOP as TOP_TYPE
 
 
 @dataclass
@@ -129,7 +129,3 @@ def find_core(frame, band=None, cluster_gap=None, bulk_types=BULK_TYPES, coord_c
     return Core(x=float(xlo + xc), y=float(y_int), n=len(best), n_defects=int(defect.sum()),
                 n_clusters=len(clusters), width=width, spacing=float(a))
 
-
-def core_track(frames, **kw):
-    """[(timestep, Core or None)] for a list of frames."""
-    return [(f["timestep"], find_core(f, **kw)) for f in frames]

@@ -121,13 +121,3 @@ def last_frame(path):
         pass
     return frame
 
-
-def sorted_by_id(frame):
-    """A copy of frame with every column ordered by atom id (dumps without 'sort id' are unordered)."""
-    cols = frame["columns"]
-    if "id" not in cols:
-        return frame
-    order = np.argsort(cols["id"], kind="stable")
-    out = dict(frame)
-    out["columns"] = {k: v[order] for k, v in cols.items()}
-    return out

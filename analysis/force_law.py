@@ -42,11 +42,6 @@ def kappa(e):
     return sum(c * e**k for k, c in enumerate(KAPPA_COEFFS))
 
 
-def dkappa(e):
-    """d kappa / d e."""
-    return sum(k * c * e**(k - 1) for k, c in enumerate(KAPPA_COEFFS) if k > 0)
-
-
 def particle_mass(d, rho):
     """m = rho pi d^3 / 6."""
     return rho * math.pi * d**3 / 6.0

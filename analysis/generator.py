@@ -36,6 +36,10 @@ from pathlib import Path
 import numpy as np
 from ase import Atoms
 
+from .atom_types import BOTTOM, BULK, TOP
+
+TYPES = (BULK, BOTTOM, TOP)
+
 
 def _check(nx, ny, alpha, d, rho):
     if nx < 2:
@@ -70,7 +74,7 @@ def _crystal(nrows, ncols, spacing, pitch, d, offset0=0.25):
     return atoms
 
 
-def build_atoms(Nx, Ny, alpha, d=1.0e-3, dislocation=True, types=(1, 2, 3)):
+def build_atoms(Nx, Ny, alpha, d=1.0e-3, dislocation=True, types=TYPES):
     """ase.Atoms of the bicrystal, ordered by id (row-major, as the plugin numbers them); arrays 'row'
     (global row 0..Ny-1), 'col', 'crystal' (0 lower, 1 upper), 'type' and 'id'."""
     _check(Nx, Ny, alpha, d, 1.0)
@@ -144,7 +148,7 @@ def data_density(d, rho, convention="volume", max_ulps=64):
     raise RuntimeError(f"no density within {max_ulps} ulp of {guess} reproduces m = {m!r}")
 
 
-def write_data(path, Nx, Ny, alpha, d=1.0e-3, rho=1000.0, dislocation=True, types=(1, 2, 3),
+def write_data(path, Nx, Ny, alpha, d=1.0e-3, rho=1000.0, dislocation=True, types=TYPES,
                convention="volume", ntypes=3):
     """Write the bicrystal as a LAMMPS data file (atom_style sphere: id type diameter density x y z).
     Values are written with repr() (17 significant digits): they read back to the same doubles."""
@@ -173,7 +177,7 @@ def main(argv=None):
     ap.add_argument("--d", type=float, default=1.0e-3, help="diameter [m] (default %(default)s)")
     ap.add_argument("--rho", type=float, default=1000.0, help="density [kg/m^3] (default %(default)s)")
     ap.add_argument("--dislocation", choices=("yes", "no"), default="yes")
-    ap.add_argument("--types", type=int, nargs=3, default=(1, 2, 3), metavar=("BULK", "BOTTOM", "TOP"))
+    ap.add_argument("--types", type=int, nargs=3, default=TYPES, metavar=("BULK", "BOTTOM", "TOP"))
     ap.add_argument("--mass-convention", choices=("volume", "area"), default="volume",
                     help="how the LAMMPS reading the file turns density into mass (29Sep2021: volume)")
     ap.add_argument("-o", "--output", required=True)

@@ -23,10 +23,11 @@ neighbours of the bulk but get no psi6 of their own. Particles with no neighbour
 """
 import numpy as np
 
-from .core import BULK_TYPES, lattice_spacing
+from .atom_types import BULK_TYPES
+from .core import lattice_spacing
 
 
-def _neighbour_pairs(x, y, length, r_cut, chunk=512):
+def neighbour_pairs(x, y, length, r_cut, chunk=512):
     """(i, j, dx, dy) for all ordered pairs within r_cut, x minimum image over length (chunked, O(N^2))."""
     n = len(x)
     out_i, out_j, out_dx, out_dy = [], [], [], []
@@ -56,7 +57,7 @@ def psi6_frame(frame, r_cut=None, bulk_types=BULK_TYPES, spacing=None):
     x = np.asarray(c["x"], float)
     y = np.asarray(c["y"], float)
     bulk = np.isin(c["type"], bulk_types)
-    i, j, dx, dy = _neighbour_pairs(x, y, length, r_cut)
+    i, j, dx, dy = neighbour_pairs(x, y, length, r_cut)
     keep = bulk[i]
     i, dx, dy = i[keep], dx[keep], dy[keep]
     phase = np.exp(6j * np.arctan2(dy, dx))

@@ -20,9 +20,11 @@ def plugin_path():
     return os.environ.get("DISLOCATION_PLUGIN", str(ROOT / "build" / "dislocationplugin.so"))
 
 
-def mpi_prefix(nprocs):
-    """Command prefix for nprocs MPI ranks (empty for a serial run)."""
-    if nprocs <= 1:
+def mpi_prefix(nprocs, always=False):
+    """Command prefix for nprocs MPI ranks: MPIEXEC (default mpirun), MPIEXEC_EXTRA_FLAGS, --allow-run-as-root
+    for root, --oversubscribe, -np nprocs. Empty for a serial run unless always (a launch that must go
+    through the MPI launcher even on one rank)."""
+    if nprocs <= 1 and not always:
         return []
     mpiexec = os.environ.get("MPIEXEC") or "mpirun"
     extra = shlex.split(os.environ.get("MPIEXEC_EXTRA_FLAGS", ""))

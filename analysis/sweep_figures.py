@@ -18,12 +18,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .coordination import zbar_trace  # noqa: E402
 from .series import read_series, wall_mean  # noqa: E402
-from .sweep import zbar_trace  # noqa: E402
+from .sweep.results import aggregate, muc_from_grid, read_results  # noqa: E402
 
 
 def _rows(out, csv_path=None):
-    from .sweep import aggregate, read_results
     path = Path(csv_path) if csv_path else Path(out) / "results.csv"
     if not path.exists():
         path, _ = aggregate(out, path)
@@ -165,7 +165,6 @@ def plot_fig4(out, rows, png):
 
 def plot_muc(out, rows=None, png=None):
     """mu_c(alpha) from the muc_a*.json files of out (bisection) and from the grid (results.csv)."""
-    from .sweep import muc_from_grid
     out = Path(out)
     png = Path(png) if png else out / "figures" / "muc_vs_alpha.png"
     png.parent.mkdir(parents=True, exist_ok=True)

@@ -36,8 +36,6 @@ import argparse
 import csv
 import json
 import math
-import os
-import re
 import resource
 import sys
 import time
@@ -45,11 +43,11 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis.lammps_log import read_runs  # noqa: E402
 from analysis.lammps_run import ROOT, run_case  # noqa: E402
 
 DT_PAPER = 8.9e-6
 REGIMES = {"glide": dict(alpha=0.93, mu=0.1), "breakage": dict(alpha=0.97, mu=0.5)}
-LOOP_RE = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 
 
@@ -117,19 +115,11 @@ def case_list(args, g):
 
 def parse_log(path):
     """Loop times and summed timing breakdown of all runs in a case's log.lammps."""
-    text = Path(path).read_text(errors="replace")
-    loops = [(float(a), int(b), int(c), int(d)) for a, b, c, d in LOOP_RE.findall(text)]
-    sec = {s: 0.0 for s in SECTIONS}
-    for s in SECTIONS:
-        for m in re.finditer(rf"^{s}\s*\|(.*)$", text, re.M):
-            cols = [c.strip() for c in m.group(1).split("|")]
-            try:
-                sec[s] += float(cols[1] if s != "Other" else cols[1])
-            except (ValueError, IndexError):
-                pass
-    cpu_use = [float(x) for x in re.findall(r"^(\S+)% CPU use", text, re.M)]
-    return dict(loop_s=sum(x[0] for x in loops), atom_steps=sum(x[2] * x[3] for x in loops),
-                natoms=loops[0][3] if loops else 0, sections=sec,
+    stats = read_runs(path)
+    sec = {s: sum(r.sections[s]["avg"] for r in stats if s in r.sections) for s in SECTIONS}
+    cpu_use = [r.cpu_use_pct for r in stats if r.cpu_use_pct is not None]
+    return dict(loop_s=sum(r.loop_s for r in stats), atom_steps=sum(r.steps * r.atoms for r in stats),
+                natoms=stats[0].atoms if stats else 0, sections=sec,
                 cpu_use_pct=(sum(cpu_use) / len(cpu_use)) if cpu_use else None)
 
 

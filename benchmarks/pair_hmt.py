@@ -18,12 +18,12 @@ Runs as root add --allow-run-as-root to mpirun.
 import argparse
 import json
 import os
-import re
 import sys
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis.lammps_log import runs  # noqa: E402
 from analysis.lammps_run import ROOT, run_case, run_script  # noqa: E402
 
 MATERIAL = dict(E=1.0e6, e=0.6, nu=0.45, mu=0.1)
@@ -51,17 +51,13 @@ timer full
 run ${steps}
 """
 
-LOOP_RE = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-# "timer full" breakdown: Section | min time | avg time | max time | %varavg | %CPU | %total
-PAIR_RE = re.compile(r"^Pair\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|", re.M)
-
-
 def parse_timing(log_text):
-    loop = LOOP_RE.findall(log_text)[-1]
-    pair = PAIR_RE.findall(log_text)[-1]
-    return dict(loop_s=float(loop[0]), nprocs=int(loop[1]), steps=int(loop[2]), atoms=int(loop[3]),
-                pair_min_s=float(pair[0]), pair_avg_s=float(pair[1]), pair_max_s=float(pair[2]),
-                pair_cpu_percent=float(pair[4]), pair_cpu_s=float(pair[1]) * float(pair[4]) / 100.0)
+    """Loop time and the Pair line of the `timer full` breakdown of the last run in log_text."""
+    last = runs(log_text)[-1]
+    pair = last.sections["Pair"]
+    return dict(loop_s=last.loop_s, nprocs=last.nprocs, steps=last.steps, atoms=last.atoms,
+                pair_min_s=pair["min"], pair_avg_s=pair["avg"], pair_max_s=pair["max"],
+                pair_cpu_percent=pair["cpu"], pair_cpu_s=pair["avg"] * pair["cpu"] / 100.0)
 
 
 def main():

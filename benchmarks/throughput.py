@@ -22,13 +22,13 @@ CPU and the Pair line rather than the wall-clock loop time alone. Results: OUT/r
 """
 import argparse
 import json
-import re
 import resource
 import sys
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis.lammps_log import runs  # noqa: E402
 from analysis.lammps_run import ROOT, run_case, run_script  # noqa: E402
 
 MATERIAL = dict(E=1.0e6, e=0.6, nu=0.45, mu=0.1, d=1.0e-3)
@@ -77,24 +77,18 @@ velocity top set ${vw} 0.0 0.0
 fix shear_top top move linear ${vw} 0.0 0.0
 run ${steps}
 """
-LOOP_RE = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 
 
 def parse(log):
-    m = LOOP_RE.findall(log)[-1]
-    out = dict(loop_s=float(m[0]), nprocs=int(m[1]), steps=int(m[2]), atoms=int(m[3]))
-    tail = log[log.rfind("Loop time of"):]
+    last = runs(log)[-1]
+    out = dict(loop_s=last.loop_s, nprocs=last.nprocs, steps=last.steps, atoms=last.atoms)
     for s in SECTIONS:
-        mm = re.search(rf"^{s}\s*\|(.*)$", tail, re.M)
-        if mm:
-            cols = [c.strip() for c in mm.group(1).split("|")]
-            out[s] = float(cols[1])     # avg over ranks
-            out[s + "_pct"] = float(cols[-1])
-    nb = re.search(r"Neighbor list builds = (\d+)", tail)
-    out["neigh_builds"] = int(nb.group(1)) if nb else None
-    cu = re.search(r"^(\S+)% CPU use", tail, re.M)
-    out["cpu_use_pct"] = float(cu.group(1)) if cu else None
+        if s in last.sections:
+            out[s] = last.sections[s]["avg"]     # avg over ranks
+            out[s + "_pct"] = last.sections[s]["total"]
+    out["neigh_builds"] = last.neigh_builds
+    out["cpu_use_pct"] = last.cpu_use_pct
     return out
 
 

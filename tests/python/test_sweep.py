@@ -17,8 +17,13 @@ ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from analysis import sweep  # noqa: E402
+from analysis.classify import classify_series  # noqa: E402
+from analysis.coordination import geometric_zbar  # noqa: E402
 from analysis.hexatic import psi6_summary  # noqa: E402
+from analysis.sweep import muc, presets  # noqa: E402
+from analysis.sweep.cases import is_finished  # noqa: E402
+from analysis.sweep.launch import layout, write_driver  # noqa: E402
+from analysis.sweep.results import CSV_COLUMNS, aggregate  # noqa: E402
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -27,7 +32,7 @@ def env():
     return dict(os.environ, PYTHONPATH=str(ROOT), MPLBACKEND="Agg")
 
 
-def cli(*args, timeout=80):
+def cli(*args, timeout=300):
     return subprocess.run([sys.executable, "-m", "analysis.sweep", *map(str, args)], cwd=str(ROOT), env=env(),
                           capture_output=True, text=True, timeout=timeout)
 
@@ -47,11 +52,11 @@ def tiny(tmp_path_factory):
 
 def test_tiny_preset_runs_and_aggregates(tiny):
     out, proc = tiny
-    p = sweep.PRESETS["tiny"]
-    names = {sweep.case_name(a, m) for a in p["alphas"] for m in p["mus"]}
+    p = presets.PRESETS["tiny"]
+    names = {presets.case_name(a, m) for a in p["alphas"] for m in p["mus"]}
     assert len(names) == 4
     for n in names:
-        assert sweep.is_finished(out / n)
+        assert is_finished(out / n)
         s = json.loads((out / n / "summary.json").read_text())
         assert s["sweep"]["class"] in ("glide", "breakage", "no-yield")
         assert s["parameters"]["Nx"] == 12 and s["parameters"]["Ny"] == 8
@@ -61,14 +66,14 @@ def test_tiny_preset_runs_and_aggregates(tiny):
     assert (out / ".sweep" / "screen.partition.1").exists()
     rows = read_csv(out / "results.csv")
     assert sorted(r["case"] for r in rows) == sorted(names)
-    assert set(rows[0]) == set(sweep.CSV_COLUMNS)
+    assert set(rows[0]) == set(CSV_COLUMNS)
     for r in rows:
         assert r["Nx"] == "12" and float(r["wall_time_s"]) > 0 and r["class"]
     # Zbar recounted from a dump's positions and radii equals compute coord/mean's per-atom counts
     from analysis.dump import last_frame
     f = last_frame(out / sorted(names)[0] / "relaxed.dump")
     bulk = f["columns"]["type"] == 1
-    assert sweep.geometric_zbar(f)[0] == pytest.approx(float(np.mean(f["columns"]["c_coord"][bulk])), abs=1e-12)
+    assert geometric_zbar(f)[0] == pytest.approx(float(np.mean(f["columns"]["c_coord"][bulk])), abs=1e-12)
     # a second run skips everything
     before = {n: (out / n / "done.json").stat().st_mtime_ns for n in names}
     again = cli("run", "--preset", "tiny", "--out", out, "--no-progress")
@@ -82,9 +87,17 @@ def test_figures_from_tiny(tiny):
     proc = cli("figures", "--out", out)
     assert proc.returncode == 0, proc.stderr
     pngs = [Path(x) for x in proc.stdout.split()]
-    assert any(p.name == "fig2b_zbar.png" for p in pngs)
+    # fig4_yield.png needs a case with a first drop, which the tiny preset need not have
+    assert {"fig2b_zbar.png", "fig3_alpha0.93.png", "muc_vs_alpha.png"} <= {p.name for p in pngs}
+    import matplotlib.image as mpimg
     for p in pngs:
         assert p.read_bytes()[:8] == PNG_MAGIC
+        img = mpimg.imread(p)
+        assert img.shape[0] > 300 and img.shape[1] > 500, (p, img.shape)
+        rgb = img[..., :3]
+        assert np.std(rgb) > 0.05, p                       # not blank
+        # drawn content beyond white background and axes: some pixels are coloured (not grey)
+        assert np.mean(np.ptp(rgb, axis=-1) > 0.2) > 1e-3, p
 
 
 def _lmp_pids_in(work):
@@ -109,16 +122,27 @@ def test_kill_mid_case_then_resume(tmp_path):
                             start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     t0 = time.time()
     victim = None
-    while time.time() - t0 < 60 and victim is None:
+
+    def complete_restart(cdir):
+        """A shear restart of cdir followed by a later series row (so the restart was written whole)."""
+        steps = [int(p.name.split(".")[1]) for p in cdir.glob("shear.*.restart")]
+        if not steps:
+            return False
+        try:
+            rows = (cdir / "shear.csv").read_text().splitlines()
+            last = int(rows[-2].split(",")[0]) if len(rows) > 2 else -1   # the last line may be partial
+        except (OSError, ValueError, IndexError):
+            return False
+        return last > max(steps)
+    while time.time() - t0 < 300 and victim is None:     # generous: the cores may be shared
         for cdir in sorted(out.glob("a*_mu*")):
             if (cdir / "done.json").exists():
                 continue
-            if list(cdir.glob("shear.*.restart")) or (cdir / "shear.csv").exists():
-                if any((c / "done.json").exists() for c in out.glob("a*_mu*")):
-                    victim = cdir
-                    break
+            if complete_restart(cdir) and any((c / "done.json").exists() for c in out.glob("a*_mu*")):
+                victim = cdir
+                break
         time.sleep(0.02)
-    assert victim is not None, "no case got mid-shear with another finished within 60 s"
+    assert victim is not None, "no case got past a shear restart with another finished within 300 s"
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     # Open MPI puts its ranks in their own process group: stop the ones left over (by pid)
@@ -137,23 +161,25 @@ def test_kill_mid_case_then_resume(tmp_path):
 
     had_restart = {c.name for c in out.glob("a*_mu*")
                    if not (c / "done.json").exists() and list(c.glob("shear.*.restart"))}
+    assert victim.name in had_restart, "the killed case had no restart file"
     finished = {c.name: (c / "done.json").stat().st_mtime_ns for c in out.glob("a*_mu*") if (c / "done.json").exists()}
     unfinished = [c.name for c in out.glob("a*_mu*") if not (c / "done.json").exists()]
     assert finished and unfinished
     # aggregating now lists the finished cases only
-    path, rows = sweep.aggregate(out)
+    path, rows = aggregate(out)
     assert sorted(r["case"] for r in read_csv(path)) == sorted(finished)
 
-    resumed = cli("run", *args[1:], timeout=85)
+    resumed = cli("run", *args[1:], timeout=300)
     assert resumed.returncode == 0, resumed.stderr
     assert {n: (out / n / "done.json").stat().st_mtime_ns for n in finished} == finished   # untouched
+    assert f"{victim.name}: resuming from shear." in resumed.stderr, resumed.stderr
     for n in had_restart:   # an interrupted case with a restart file continued from it
         assert f"{n}: resuming from shear." in resumed.stderr, resumed.stderr
     for n in set(unfinished) - had_restart:
         assert f"{n}: resuming" not in resumed.stderr
-    all_cases = {sweep.case_name(a, m) for a in (0.93, 0.97) for m in (0.1, 0.3)}
+    all_cases = {presets.case_name(a, m) for a in (0.93, 0.97) for m in (0.1, 0.3)}
     for n in all_cases:
-        assert sweep.is_finished(out / n), n
+        assert is_finished(out / n), n
     rows = read_csv(out / "results.csv")
     assert sorted(r["case"] for r in rows) == sorted(all_cases)          # every case exactly once
     from analysis.series import read_series
@@ -173,14 +199,14 @@ def test_no_row_without_done_json(tmp_path, tiny):
     shutil.copytree(out, copy, ignore=shutil.ignore_patterns(".sweep"))
     victim = sorted(copy.glob("a*_mu*"))[0]
     (victim / "done.json").unlink()
-    _, rows = sweep.aggregate(copy)
+    _, rows = aggregate(copy)
     assert victim.name not in [r["case"] for r in rows]
     assert len(rows) == 3
 
 
 def test_csv_write_is_atomic(tmp_path, tiny, monkeypatch):
     out, _ = tiny
-    path, rows = sweep.aggregate(out, tmp_path / "results.csv")
+    path, rows = aggregate(out, tmp_path / "results.csv")
     good = path.read_text()
     # a crash in the middle of the write leaves the previous file whole and no temporary file
     real_fsync = os.fsync
@@ -189,7 +215,7 @@ def test_csv_write_is_atomic(tmp_path, tiny, monkeypatch):
         raise OSError("disk went away")
     monkeypatch.setattr(os, "fsync", boom)
     with pytest.raises(OSError):
-        sweep.aggregate(out, path)
+        aggregate(out, path)
     monkeypatch.setattr(os, "fsync", real_fsync)
     assert path.read_text() == good
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".results.csv")]
@@ -202,7 +228,7 @@ def test_csv_write_is_atomic(tmp_path, tiny, monkeypatch):
     t = threading.Thread(target=reader)
     t.start()
     for _ in range(20):
-        sweep.aggregate(out, path)
+        aggregate(out, path)
     stop.set()
     t.join()
     assert seen and all(text == good for text in seen)
@@ -218,26 +244,26 @@ def test_classifier_on_synthetic_zbar():
     core = 6.0 - 14 / nbulk
     # glide: the core moves through the crystal; a few contacts at the core flicker
     glide = core + rng.choice([-4, -2, 0, 0, 0, 2, 4], size=len(g)) / nbulk
-    r = sweep.classify_series(g, glide, True, per_column)
+    r = classify_series(g, glide, True, per_column)
     assert r["class"] == "glide" and r["dz_per_column"] < 0.1
     # no drop and intact: no-yield
-    assert sweep.classify_series(g, glide, False, per_column)["class"] == "no-yield"
+    assert classify_series(g, glide, False, per_column)["class"] == "no-yield"
     # breakage: a band of the crystal loses contacts after gamma = 0.04 (here 1.5 contact ends per column)
     broken = core - np.clip(g - 0.04, 0, None) / 0.06 * 1.5 / per_column
-    res = sweep.classify_series(g, broken, True, per_column)
+    res = classify_series(g, broken, True, per_column)
     assert res["class"] == "breakage" and res["dz_per_column"] == pytest.approx(1.5, rel=1e-6)
     # the same per-particle change is breakage in a small box only if it is extensive per column
-    assert sweep.classify_series(g, broken, True, per_column / 10)["class"] == "glide"
+    assert classify_series(g, broken, True, per_column / 10)["class"] == "glide"
     # just below / above the threshold (0.5 contact ends per column)
     for dz, cls in ((0.49, "glide"), (0.51, "breakage")):
         step = np.where(g > 0.05, core - dz / per_column, core)
-        assert sweep.classify_series(g, step, True, per_column)["class"] == cls
+        assert classify_series(g, step, True, per_column)["class"] == cls
         step = np.where(g > 0.05, core + dz / per_column, core)    # gaining contacts counts the same
-        assert sweep.classify_series(g, step, True, per_column)["class"] == cls
+        assert classify_series(g, step, True, per_column)["class"] == cls
     # the hexatic criterion alone (0.2 of |psi6| lost per column)
-    assert sweep.classify_series(g, glide, True, per_column, psi6_drop=0.3 / per_column)["class"] == "breakage"
-    assert sweep.classify_series(g, glide, True, per_column, psi6_drop=0.05 / per_column)["class"] == "glide"
-    assert sweep.classify_series(g, broken, True, per_column, dz_threshold=2.0)["class"] == "glide"
+    assert classify_series(g, glide, True, per_column, psi6_drop=0.3 / per_column)["class"] == "breakage"
+    assert classify_series(g, glide, True, per_column, psi6_drop=0.05 / per_column)["class"] == "glide"
+    assert classify_series(g, broken, True, per_column, dz_threshold=2.0)["class"] == "glide"
 
 
 def _hex_frame(nx=20, ny=10, a=1.0e-3, noise=0.0, seed=0):
@@ -265,31 +291,31 @@ def test_psi6_perfect_and_disordered():
 
 
 def test_bisection_finds_muc_within_tol():
-    for muc in (0.037, 0.37, 0.9):
+    for mu_c in (0.037, 0.37, 0.9):
         for per_round in (1, 2):
             calls = []
 
             def evaluate(mus):
                 calls.append(list(mus))
-                return {m: ("glide" if m < muc else "breakage") for m in mus}
-            r = sweep.find_muc(evaluate, 0.0, 1.0, 0.05, per_round=per_round)
+                return {m: ("glide" if m < mu_c else "breakage") for m in mus}
+            r = muc.find_muc(evaluate, 0.0, 1.0, 0.05, per_round=per_round)
             assert r["status"] == "bracketed"
-            assert r["lo"] < muc <= r["hi"] and r["uncertainty"] <= 0.05
-            assert abs(r["mu_c"] - muc) <= 0.025
+            assert r["lo"] < mu_c <= r["hi"] and r["uncertainty"] <= 0.05
+            assert abs(r["mu_c"] - mu_c) <= 0.025
             assert all(len(c) <= max(2, per_round) for c in calls)
-    r = sweep.find_muc(lambda mus: {m: "breakage" for m in mus}, 0.1, 1.0, 0.05)
+    r = muc.find_muc(lambda mus: {m: "breakage" for m in mus}, 0.1, 1.0, 0.05)
     assert r["status"] == "below_lo"
-    r = sweep.find_muc(lambda mus: {m: "glide" for m in mus}, 0.0, 0.5, 0.05)
+    r = muc.find_muc(lambda mus: {m: "glide" for m in mus}, 0.0, 0.5, 0.05)
     assert r["status"] == "above_hi"
     # no-yield (intact crystal, no drop) counts on the low side: mu_c is where the order is lost
-    r = sweep.find_muc(lambda mus: {m: ("no-yield" if m < 0.01 else "glide" if m < 0.2 else "breakage")
+    r = muc.find_muc(lambda mus: {m: ("no-yield" if m < 0.01 else "glide" if m < 0.2 else "breakage")
                                     for m in mus}, 0.0, 1.0, 0.05)
     assert r["lo"] < 0.2 <= r["hi"]
 
 
 def test_muc_with_mocked_case_runner(tmp_path, monkeypatch):
     """muc_for_alpha drives real case descriptions through a mocked runner: one case per evaluation."""
-    muc = 0.23
+    muc_true = 0.23
     ran = []
 
     def fake_run_cases(cases, **kw):
@@ -299,20 +325,20 @@ def test_muc_with_mocked_case_runner(tmp_path, monkeypatch):
             d.mkdir(parents=True, exist_ok=True)
             mu = float(c["variables"]["mu"])
             (d / "done.json").write_text(json.dumps({"status": "complete"}))
-            (d / "summary.json").write_text(json.dumps({"sweep": {"class": "glide" if mu < muc else "breakage"}}))
+            (d / "summary.json").write_text(json.dumps({"sweep": {"class": "glide" if mu < muc_true else "breakage"}}))
         return {"finished": [c["name"] for c in cases], "failed": {}, "launches": 1}
-    monkeypatch.setattr(sweep, "run_cases", fake_run_cases)
-    monkeypatch.setattr(sweep, "ensure_summary", lambda d, **kw: json.loads((Path(d) / "summary.json").read_text()))
-    r = sweep.muc_for_alpha(0.95, 0.0, 1.0, 0.05, "tiny", tmp_path, nprocs=2, partitions=2, progress=False)
-    assert r["status"] == "bracketed" and r["lo"] < muc <= r["hi"] and r["uncertainty"] <= 0.05
+    monkeypatch.setattr(muc, "run_cases", fake_run_cases)
+    monkeypatch.setattr(muc, "ensure_summary", lambda d, **kw: json.loads((Path(d) / "summary.json").read_text()))
+    r = muc.muc_for_alpha(0.95, 0.0, 1.0, 0.05, "tiny", tmp_path, nprocs=2, partitions=2, progress=False)
+    assert r["status"] == "bracketed" and r["lo"] < muc_true <= r["hi"] and r["uncertainty"] <= 0.05
     assert len(ran) == len(set(ran)) == len(r["evaluations"])
     assert json.loads((tmp_path / "muc_a0.95.json").read_text())["mu_c"] == pytest.approx(r["mu_c"])
 
 
 def test_driver_files(tmp_path):
-    cases = sweep.grid_cases(tmp_path, "tiny", alphas=[0.93], mus=[0.0, 0.1])
+    cases = presets.grid_cases(tmp_path, "tiny", alphas=[0.93], mus=[0.0, 0.1])
     launch = [(c, dict(c["variables"], outdir=c["dir"], plugin="/x/p.so")) for c in cases]
-    driver = sweep.write_driver(tmp_path / "work", launch)
+    driver = write_driver(tmp_path / "work", launch)
     text = driver.read_text()
     assert "uloop 2" in text and "next sweep_case" in text and "clear" in text
     case1 = (tmp_path / "work" / "case_1.lmp").read_text().splitlines()
@@ -321,10 +347,36 @@ def test_driver_files(tmp_path):
         assert f"variable {name} delete" in case1
     assert case1.index("variable alpha delete") < case1.index("variable alpha index 0.93")
     assert case1[-2].startswith("include ") and case1[-2].endswith("in.dislocation.lmp")
-    assert sweep.layout(2, 2, 5) == (2, 1)
-    assert sweep.layout(2, 2, 1) == (1, 2)
-    assert sweep.layout(4, 2, 9) == (2, 2)
+    assert layout(2, 2, 5) == (2, 1)
+    assert layout(2, 2, 1) == (1, 2)
+    assert layout(4, 2, 9) == (2, 2)
     with pytest.raises(ValueError):
-        sweep.layout(3, 2, 4)
-    assert sweep.case_name(0.93, 1e-4) == "a0.93_mu0.0001"
-    assert sweep.case_name(0.9, 0.0625, "no") == "a0.9_mu0.0625_nodisl"
+        layout(3, 2, 4)
+    assert presets.case_name(0.93, 1e-4) == "a0.93_mu0.0001"
+    assert presets.case_name(0.9, 0.0625, "no") == "a0.9_mu0.0625_nodisl"
+
+
+def test_rejected_case_ends_cleanly_under_partitions(tmp_path):
+    """A case the deck rejects (nu = 0.7) returns to the driver (on_error next): its partition goes on with
+    the next case and mpirun exits by itself, status 0, with no watchdog (regression: with `quit` the other
+    partition finished and mpirun then hung in MPI_Finalize)."""
+    from analysis.sweep.cases import prepare_case
+    from analysis.sweep.launch import launch_command
+    from analysis.sweep.runner import failed_cases
+    out = tmp_path / "sweep"
+    bad = presets.make_case(out, 0.93, 0.0, "tiny", overrides={"nu": "0.7"})
+    good = [presets.make_case(out, a, 0.3, "tiny") for a in (0.93, 0.97)]
+    cases = [bad] + good
+    work = out / ".sweep"
+    driver = write_driver(work, [(c, prepare_case(c, log=lambda m: None)) for c in cases])
+    cmd = launch_command(driver, 2, 2, 1)
+    t0 = time.time()
+    proc = subprocess.run(cmd, cwd=str(work), capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1"))
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert time.time() - t0 < 120
+    assert all(is_finished(c["dir"]) for c in good)
+    assert not is_finished(bad["dir"])
+    assert failed_cases(work, 2) == {bad["name"]: "ERROR: deck variable nu = 0.7 must lie in (-1, 0.5] "
+                                                  "(inputs/include/check_params.lmp)"}
+    assert "nu = 0.7 must lie in (-1, 0.5]" in (Path(bad["dir"]) / "log.lammps").read_text()

@@ -1,0 +1,176 @@
+"""Command line of analysis.sweep (python3 -m analysis.sweep run|aggregate|figures|muc|table|status; the
+package docstring lists the commands). Entry points only: nothing imports this module."""
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from ..lammps_run import ROOT
+from ..sweep_figures import make_all, plot_muc
+from .cases import case_dirs, is_finished
+from .muc import muc_for_alpha
+from .presets import PRESETS, grid_cases, preset_variables
+from .results import aggregate, markdown_table, read_results
+from .runner import SweepInterrupted, run_cases
+
+
+def parse_set(items):
+    out = {}
+    for it in items or []:
+        if "=" not in it:
+            raise SystemExit(f"--set expects VAR=VALUE, got {it!r}")
+        k, v = it.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+def cmd_run(args):
+    overrides = parse_set(args.set)
+    cases = grid_cases(args.out, args.preset, args.alphas, args.mus, overrides,
+                       dislocation="no" if args.control else "yes")
+    Path(args.out).mkdir(parents=True, exist_ok=True)
+    deck, _ = preset_variables(args.preset)
+    extra = f", overridden: {' '.join(f'{k}={v}' for k, v in overrides.items())}" if overrides else ""
+    print(f"sweep: {len(cases)} cases, preset {args.preset} ({PRESETS[args.preset]['about']}{extra}), deck "
+          f"{Path(deck).relative_to(ROOT)}, {args.np} ranks in {args.partitions} partition(s), out {args.out}",
+          file=sys.stderr)
+    t0 = time.time()
+    try:
+        res = run_cases(cases, nprocs=args.np, partitions=args.partitions, progress=not args.no_progress,
+                        max_launches=args.max_launches, prune_restarts=not args.keep_restarts,
+                        launcher=args.launcher)
+    except SweepInterrupted as exc:
+        print(f"sweep: interrupted ({exc}); rerun the same command to resume", file=sys.stderr)
+        return 143
+    elapsed = time.time() - t0
+    print(f"sweep: {len(res['finished'])}/{len(cases)} cases finished, {len(res['failed'])} failed, "
+          f"{res['launches']} launch(es), {elapsed:.1f} s", file=sys.stderr)
+    if not args.no_aggregate:
+        path, rows = aggregate(args.out)
+        print(path)
+    return 0 if len(res["finished"]) == len(cases) else 1
+
+
+def cmd_aggregate(args):
+    th = {}
+    if args.dz_threshold is not None:
+        th["dz_threshold"] = args.dz_threshold
+    if args.psi6_threshold is not None:
+        th["psi6_threshold"] = args.psi6_threshold
+    path, rows = aggregate(args.out, args.csv, **th)
+    print(path)
+    return 0
+
+
+def cmd_figures(args):
+    written = make_all(Path(args.out), Path(args.csv) if args.csv else None)
+    for p in written:
+        print(p)
+    return 0
+
+
+def cmd_muc(args):
+    overrides = parse_set(args.set)
+    results = []
+    for alpha in args.alpha:
+        res = muc_for_alpha(alpha, args.lo, args.hi, args.tol, args.preset, args.out, nprocs=args.np,
+                            partitions=args.partitions, overrides=overrides, progress=not args.no_progress,
+                            launcher=args.launcher)
+        results.append(res)
+        if res["status"] == "bracketed":
+            print(f"alpha = {alpha}: mu_c = {res['mu_c']:.4g} in [{res['lo']:.4g}, {res['hi']:.4g}] "
+                  f"(bracket width {res['uncertainty']:.3g}); evaluations {res['evaluations']}")
+        else:
+            print(f"alpha = {alpha}: {res['status']}; evaluations {res['evaluations']}")
+    aggregate(args.out)
+    try:
+        plot_muc(Path(args.out))
+    except Exception as exc:   # noqa: BLE001
+        print(f"muc: plot failed: {exc}", file=sys.stderr)
+    return 0
+
+
+def cmd_table(args):
+    path = Path(args.out) / "results.csv"
+    if not path.exists():
+        aggregate(args.out)
+    rows = read_results(path)
+    cols = tuple(args.columns) if args.columns else None
+    print(markdown_table(rows, cols) if cols else markdown_table(rows))
+    return 0
+
+
+def cmd_status(args):
+    total = done = 0
+    for cdir in case_dirs(args.out):
+        total += 1
+        state = "finished" if is_finished(cdir) else ("failed" if (cdir / "failed.json").exists() else "unfinished")
+        done += state == "finished"
+        print(f"{cdir.name:32s} {state}")
+    print(f"{done}/{total} finished")
+    return 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python3 -m analysis.sweep", description="Parameter sweeps over (alpha, mu) through LAMMPS partitions (docs/sweeps.md)")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+
+    def common(p, with_run=True):
+        p.add_argument("--out", default="runs/sweep", help="sweep directory (default %(default)s)")
+        if with_run:
+            p.add_argument("--preset", choices=sorted(PRESETS), default="reduced")
+            p.add_argument("--np", type=int, default=2, help="MPI ranks in all (default %(default)s)")
+            p.add_argument("--partitions", type=int, default=2,
+                           help="LAMMPS partitions = cases run at once (default %(default)s)")
+            p.add_argument("--set", action="append", metavar="VAR=VALUE",
+                           help="override a deck variable for every case (repeatable)")
+            p.add_argument("--no-progress", action="store_true")
+            p.add_argument("--launcher", choices=("mpirun", "srun"), default=None,
+                           help="MPI launcher (default $SWEEP_LAUNCHER or mpirun; srun inside SLURM jobs)")
+
+    p = sub.add_parser("run", help="run (or resume) a grid of cases")
+    common(p)
+    p.add_argument("--alphas", type=float, nargs="+", default=None)
+    p.add_argument("--mus", type=float, nargs="+", default=None)
+    p.add_argument("--control", action="store_true", help="the control crystal (-var dislocation no)")
+    p.add_argument("--max-launches", type=int, default=None)
+    p.add_argument("--no-aggregate", action="store_true")
+    p.add_argument("--keep-restarts", action="store_true",
+                   help="keep the shear.<step>.restart files of finished cases (default: deleted, final.restart kept)")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("aggregate", help="write results.csv from the finished cases")
+    common(p, with_run=False)
+    p.add_argument("--csv", default=None, help="output file (default OUT/results.csv)")
+    p.add_argument("--dz-threshold", type=float, default=None)
+    p.add_argument("--psi6-threshold", type=float, default=None)
+    p.set_defaults(func=cmd_aggregate)
+
+    p = sub.add_parser("figures", help="Figs. 2b, 3a-b, 4a-c, mu_c(alpha) as PNG")
+    common(p, with_run=False)
+    p.add_argument("--csv", default=None)
+    p.set_defaults(func=cmd_figures)
+
+    p = sub.add_parser("muc", help="bracket mu_c(alpha) by bisection (one case per evaluation)")
+    common(p)
+    p.add_argument("--alpha", type=float, nargs="+", required=True)
+    p.add_argument("--lo", type=float, default=0.0)
+    p.add_argument("--hi", type=float, default=1.0)
+    p.add_argument("--tol", type=float, default=0.05)
+    p.set_defaults(func=cmd_muc)
+
+    p = sub.add_parser("table", help="print results.csv as a markdown table")
+    common(p, with_run=False)
+    p.add_argument("--columns", nargs="+", default=None)
+    p.set_defaults(func=cmd_table)
+
+    p = sub.add_parser("status", help="list the cases of a sweep directory")
+    common(p, with_run=False)
+    p.set_defaults(func=cmd_status)
+
+    args = ap.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

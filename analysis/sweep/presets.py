@@ -1,0 +1,115 @@
+"""Sweep presets and cases: the named parameter sets (PRESETS), the canonical case names, and the case dicts
+of a grid ({'name', 'dir', 'deck', 'preset', 'variables'}) that the rest of analysis.sweep passes around."""
+from pathlib import Path
+
+from ..lammps_run import ROOT
+
+DECK_MAIN = ROOT / "inputs" / "in.dislocation.lmp"
+DECK_FAST = ROOT / "inputs" / "in.fast.lmp"
+INCLUDE_DIR = ROOT / "inputs" / "include"
+
+DEFAULT_ALPHAS = (0.91, 0.93, 0.95, 0.97, 0.99)
+# mu grid: the constant (Peierls) regime sits where mu*sigma_yy is below the mu = 0 yield stress, i.e. at
+# mu <~ 1e-3 (sigma*_xy/E ~ 1e-5 at mu = 0, sigma_yy/E ~ 1e-2): log-spaced points 1e-4 ... 3e-2 resolve
+# that plateau and its crossover; 0.05 ... 0.3 resolve the linear regime and the glide-breakage transition
+# (mu_c ~ 0.1-0.3 in the paper's Fig. 2); 0.5 and 1 the breakage side; 0.15 is one of Fig. 3's values.
+DEFAULT_MUS = (0.0, 1e-4, 1e-3, 3e-3, 0.01, 0.03, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0)
+
+
+# ---- presets ------------------------------------------------------------------------------------------
+
+def _fast_deck_or_main():
+    return DECK_FAST if DECK_FAST.exists() else DECK_MAIN
+
+
+PRESETS = {
+    # for tests: ~1-3 s per case on one core
+    "tiny": dict(
+        deck=lambda: DECK_MAIN,
+        variables=dict(Nx=12, Ny=8, relax_steps=3000, relax_stop="converged", relax_min=1000, rate=0.5,
+                       strain=0.06, shear_stop="yield", post_yield=0.02, out_every=250, snap_strain=0.02,
+                       restart_every=2000),
+        alphas=(0.93, 0.97), mus=(0.0, 0.3),
+        about="Nx=12, Ny=8 (100 particles), rate 0.5/s, 3000 relaxation steps at most; seconds per case",
+    ),
+    # the full grid in about an hour on 2 cores (docs/sweeps.md: cost model). Built on inputs/in.fast.lmp
+    # (the recommended fast protocol, docs/accuracy-vs-cost.md) when it exists: its timestep, model (pair
+    # granular/hmt), relaxation until converged, stop rule (shear_stop yield) and strain cap are kept;
+    # changed, for reasons given in docs/sweeps.md:
+    #   rate 0.1 (the fast protocol's v_core = 0.52 m/s rule would give 0.16 at this size): the gliding core
+    #     moves at v_d = Nx*rate*H = 0.33 m/s, ~2 % of the sound speed, because the glide/breakage
+    #     classification happens while the core moves; sigma*_xy is within 0.05 % of its rate -> 0 value;
+    #   post_yield 0.05: a window after the first drop in which the core crosses the periodic box ~1.8 times,
+    #     for the glide/breakage classifier;
+    #   out_every 225 (d(gamma) = 2e-4, the accuracy study's sampling) and snap_strain 0.01 (snapshots for
+    #     psi6 and the Zbar recount).
+    "reduced": dict(
+        deck=_fast_deck_or_main,
+        variables=dict(Nx=100, Ny=40, rate=0.1, relax_stop="converged", relax_steps=100000, relax_min=5000,
+                       post_yield=0.05, out_every=225, snap_strain=0.01, restart_every=20000),
+        fallback=dict(shear_stop="yield", strain=0.15),
+        alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
+        about="Nx=100, Ny=40 (4020 particles), the fast protocol (inputs/in.fast.lmp, pair granular/hmt) at "
+              "rate 0.1/s, relaxation until converged (<= 1e5 steps), shear until 0.05 past the first drop "
+              "(capped at 0.15)",
+    ),
+    # the paper's protocol (deck defaults); for clusters
+    "paper": dict(
+        deck=lambda: DECK_MAIN,
+        variables=dict(Nx=150, Ny=60, relax_steps=10000000, rate=1.0e-3, strain=0.15, out_every=10000,
+                       snap_strain=0.01, restart_every=500000),
+        alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
+        about="Nx=150, Ny=60 (9030 particles), 1e7 relaxation steps, rate 1e-3/s to strain 0.15: ~8 core-hours "
+              "per case",
+    ),
+}
+
+
+def preset_variables(preset):
+    """(deck, variables) of a preset. The variables are passed to every case and win over the deck's own
+    index defaults; a preset's 'fallback' variables are added only when its deck is the main deck (the
+    fast deck sets those itself)."""
+    p = PRESETS[preset]
+    deck = p["deck"]()
+    variables = dict(p["variables"])
+    if deck == DECK_MAIN:
+        for k, v in p.get("fallback", {}).items():
+            variables.setdefault(k, v)
+    return deck, variables
+
+
+
+def fmt_num(x):
+    """Canonical short text of a number for case names: 0.93 -> '0.93', 1e-4 -> '0.0001', 0.0625 -> '0.0625'."""
+    x = float(x)
+    if x == 0:
+        return "0"
+    s = format(x, ".6g")
+    if "e" in s:
+        s = format(x, ".10f").rstrip("0").rstrip(".")
+    return s
+
+
+def case_name(alpha, mu, dislocation="yes"):
+    name = f"a{fmt_num(alpha)}_mu{fmt_num(mu)}"
+    return name if dislocation == "yes" else name + "_nodisl"
+
+
+def make_case(out, alpha, mu, preset, overrides=None, dislocation="yes"):
+    """One case of a sweep: {'name', 'dir', 'deck', 'variables'} (variables as strings, without outdir)."""
+    deck, variables = preset_variables(preset)
+    variables = dict(variables)
+    variables.update(overrides or {})
+    variables.update(alpha=fmt_num(alpha), mu=fmt_num(mu))
+    if dislocation != "yes":
+        variables["dislocation"] = dislocation
+    name = case_name(alpha, mu, dislocation)
+    return {"name": name, "dir": str(Path(out).resolve() / name), "deck": str(deck), "preset": preset,
+            "variables": {k: str(v) for k, v in variables.items()}}
+
+
+def grid_cases(out, preset, alphas=None, mus=None, overrides=None, dislocation="yes"):
+    p = PRESETS[preset]
+    alphas = p["alphas"] if alphas is None else alphas
+    mus = p["mus"] if mus is None else mus
+    return [make_case(out, a, m, preset, overrides, dislocation) for a in alphas for m in mus]

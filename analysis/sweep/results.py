@@ -1,0 +1,167 @@
+"""Results of a sweep: summary.json of a finished case (analysis.case_summary plus a 'sweep' block with the
+classification, analysis.classify, and the LAMMPS wall time), the results.csv of all finished cases,
+reading it back, mu_c brackets of a grid, and a markdown table."""
+import csv
+import io
+import json
+import math
+from pathlib import Path
+
+from ..case_summary import summarize
+from ..classify import CLASS_BREAK, classify_case
+from ..files import json_safe, read_json, write_json_atomic, write_text_atomic
+from ..lammps_log import loop_time
+from .cases import case_dirs, is_finished
+
+
+def summarize_case(case_dir, **thresholds):
+    """Write CASE/summary.json (analysis.case_summary + a 'sweep' block) atomically; returns the dict."""
+    cdir = Path(case_dir)
+    summary = summarize(cdir)
+    lt = loop_time(cdir / "log.lammps")
+    block = classify_case(cdir, summary["results"]["yield"] is not None, **thresholds)
+    block["wall_time_s"] = lt[0] if lt else None
+    block["ranks"] = lt[1] if lt else None
+    block["case"] = read_json(cdir / "case.json")
+    summary["sweep"] = block
+    summary = json_safe(summary)
+    write_json_atomic(summary, cdir / "summary.json")
+    return summary
+
+
+def summary_is_current(case_dir):
+    s, d = Path(case_dir) / "summary.json", Path(case_dir) / "done.json"
+    if not (s.exists() and d.exists()) or s.stat().st_mtime < d.stat().st_mtime:
+        return False
+    try:
+        return "zbar_trace" in json.loads(s.read_text()).get("sweep", {})   # the current summary layout
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+def ensure_summary(case_dir, **thresholds):
+    """summary.json of a finished case: read back if current (and no thresholds given), else (re)written."""
+    if summary_is_current(case_dir) and not thresholds:
+        return json.loads((Path(case_dir) / "summary.json").read_text())
+    return summarize_case(case_dir, **thresholds)
+
+
+CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate", "sigma_xy_star_over_E",
+               "sigma_yy_star_over_E", "ratio", "gamma_star", "sigma_xy_max_over_E", "Zbar_start", "Zbar_at_0.13", "Zbar_end",
+               "gamma_end", "dZbar_max", "dZ_per_column", "psi6_drop_per_column", "psi6_relaxed", "psi6_end", "class", "wall_time_s", "ranks",
+               "relax_steps", "shear_steps")
+
+
+def case_row(case_dir, **thresholds):
+    """One CSV row (dict) of a finished case."""
+    s = ensure_summary(case_dir, **thresholds)
+    p, r, sw = s["parameters"], s["results"], s["sweep"]
+    variables = (sw.get("case") or {}).get("variables", {})
+    y = r["yield"]
+
+    def par(key, cast=float):
+        v = p.get(key, variables.get(key))
+        if v is None:
+            return None
+        try:
+            return cast(v)
+        except (TypeError, ValueError):
+            return v
+
+    sxy = y["sxy"] if y else None
+    syy = y["syy"] if y else None
+    done = s.get("done") or {}
+    return {
+        "case": Path(case_dir).name, "alpha": par("alpha"), "mu": par("mu"),
+        "dislocation": p.get("dislocation", variables.get("dislocation", "yes")),
+        "Nx": par("Nx", int), "Ny": par("Ny", int), "natoms": par("natoms", int) or sw.get("natoms"), "rate": par("rate"),
+        "sigma_xy_star_over_E": sxy, "sigma_yy_star_over_E": syy,
+        "ratio": (sxy / syy) if (sxy is not None and syy) else None,
+        "gamma_star": y["gamma"] if y else None,
+        "sigma_xy_max_over_E": sw.get("sxy_max"),
+        "Zbar_start": sw.get("Zbar_start"), "Zbar_at_0.13": sw.get("Zbar_at_0p13"), "Zbar_end": sw.get("Zbar_end"),
+        "gamma_end": sw.get("gamma_end"), "dZbar_max": sw.get("dz_max"),
+        "dZ_per_column": sw.get("dz_per_column"), "psi6_drop_per_column": sw.get("psi6_drop_per_column"),
+        "psi6_relaxed": (sw.get("psi6_relaxed") or {}).get("local"), "psi6_end": (sw.get("psi6_end") or {}).get("local"),
+        "class": sw.get("class"), "wall_time_s": sw.get("wall_time_s"), "ranks": sw.get("ranks"),
+        "relax_steps": done.get("relax_steps"), "shear_steps": done.get("shear_steps"),
+    }
+
+
+def _fmt_cell(v):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return "" if not math.isfinite(v) else format(v, ".8g")
+    return str(v)
+
+
+def aggregate(out, csv_path=None, **thresholds):
+    """results.csv of every finished case under out (one row each, none for unfinished ones), written
+    atomically. Returns (path, rows)."""
+    out = Path(out)
+    rows = []
+    for cdir in case_dirs(out):
+        if is_finished(cdir):
+            rows.append(case_row(cdir, **thresholds))
+    rows.sort(key=lambda r: (r["dislocation"] != "yes", r["alpha"] or 0, r["mu"] or 0, r["case"]))
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(CSV_COLUMNS)
+    for r in rows:
+        w.writerow([_fmt_cell(r[c]) for c in CSV_COLUMNS])
+    path = Path(csv_path) if csv_path else out / "results.csv"
+    write_text_atomic(buf.getvalue(), path)
+    return path, rows
+
+
+def read_results(path):
+    """results.csv back as a list of dicts (numbers as floats, empty cells as None)."""
+    rows = []
+    with open(path, newline="") as fh:
+        for r in csv.DictReader(fh):
+            row = {}
+            for k, v in r.items():
+                if v == "":
+                    row[k] = None
+                else:
+                    try:
+                        row[k] = float(v)
+                    except ValueError:
+                        row[k] = v
+            rows.append(row)
+    return rows
+
+
+
+def muc_from_grid(rows):
+    """Per alpha, the bracket of mu_c a grid gives: (largest intact mu below the smallest breakage mu,
+    that smallest breakage mu). {alpha: (lo or None, hi or None)}."""
+    by_alpha = {}
+    for r in rows:
+        if r.get("dislocation", "yes") != "yes" or r.get("class") is None:
+            continue
+        by_alpha.setdefault(float(r["alpha"]), []).append((float(r["mu"]), r["class"]))
+    out = {}
+    for a, pts in sorted(by_alpha.items()):
+        pts.sort()
+        hi = min((m for m, c in pts if c == CLASS_BREAK), default=None)
+        lo = max((m for m, c in pts if c != CLASS_BREAK and (hi is None or m < hi)), default=None)
+        out[a] = (lo, hi)
+    return out
+
+
+
+def markdown_table(rows, columns=("alpha", "mu", "class", "sigma_xy_star_over_E", "sigma_yy_star_over_E", "ratio",
+                                   "gamma_star", "Zbar_start", "Zbar_end", "gamma_end", "dZ_per_column",
+                                   "psi6_drop_per_column", "wall_time_s")):
+    """results.csv rows as a markdown table (numbers to 4 significant digits)."""
+    def cell(v):
+        if v is None:
+            return ""
+        if isinstance(v, float):
+            return format(v, ".4g")
+        return str(v)
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(cell(r.get(c)) for c in columns) + " |" for r in rows]
+    return "\n".join(lines)
