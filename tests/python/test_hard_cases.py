@@ -38,16 +38,18 @@ def test_strong_compression_and_nearly_touching_relax_cleanly(tmp_path, alpha):
     assert last["syy_top"] > 0.0    # compressed, as the lattice is
 
 
-@pytest.mark.parametrize("mu", [0.0, 1.0])
-def test_friction_extremes_run_finite(tmp_path, mu):
-    run_case(tmp_path, alpha=0.95, mu=mu, **SMALL)
-    check_finite_and_complete(tmp_path, 16, 8)
-    shear = read_series(tmp_path / "shear.csv")
-    ratio = np.abs(shear["sxy_top"]).max() / shear["syy_top"].mean()
-    if mu == 0.0:
-        assert ratio < 0.2    # no friction: only the elastic (Peierls-like) barrier resists
-    else:
-        assert ratio > 0.0
+def test_friction_extremes_run_finite(tmp_path):
+    ratio = {}
+    for mu in (0.0, 1.0):
+        out = tmp_path / f"mu{mu:g}"
+        run_case(out, alpha=0.95, mu=mu, **SMALL)
+        check_finite_and_complete(out, 16, 8)
+        shear = read_series(out / "shear.csv")
+        ratio[mu] = np.abs(shear["sxy_top"]).max() / shear["syy_top"].mean()
+    # no friction: only the elastic (Peierls-like) barrier resists; friction carries the shear at mu = 1
+    # (seen: max|sigma_xy| / sigma_yy = 5.9e-4 at mu = 0 and 0.32 at mu = 1)
+    assert ratio[0.0] < 0.2
+    assert ratio[1.0] > 0.1 and ratio[1.0] > 100 * ratio[0.0], ratio
 
 
 def test_fast_shear_stays_finite_and_says_it_is_not_quasi_static(tmp_path):
