@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .sweep import CLASS_BREAK, muc_from_grid, read_results
+from .classify import CLASS_BREAK
+from .sweep.results import muc_from_grid, read_results
 
 CONSTANT_MU_MAX = 1e-3       # the constant (Peierls) regime: mu <= this
 LINEAR_MU_MIN = 0.03         # the linear regime starts here (and ends at mu_c)

@@ -18,7 +18,9 @@ import sys
 from pathlib import Path
 
 from .series import read_series, wall_mean
-from .sweep import DECK_FAST, fmt_num, read_done, run_cases
+from .sweep.cases import read_done
+from .sweep.presets import DECK_FAST, fmt_num
+from .sweep.runner import run_cases
 from .yield_point import find_yield, yield_rule_of_case
 
 ALPHAS = (0.91, 0.93, 0.95, 0.97, 0.99)

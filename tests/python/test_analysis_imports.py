@@ -15,7 +15,7 @@ LAYERS = {
     "readers": ("atom_types", "files", "series", "dump", "lammps_log", "lammps_run", "force_law", "generator"),
     "measures": ("core", "hexatic", "yield_point", "coordination", "classify"),
     "results": ("case_summary", "sweep.presets", "sweep.cases", "sweep.launch", "sweep.results", "sweep.runner",
-                "sweep.muc"),
+                "sweep.muc", "claims", "rate_study"),
     "figures": ("plots", "sweep_figures"),
     "cli": ("sweep.cli", "sweep.__main__"),
 }
