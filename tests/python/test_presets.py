@@ -1,0 +1,23 @@
+"""The 'paper' preset's regimes: the paper's rate where the Peierls barrier sets the first drop (mu <= 0.01),
+the fast deck's own rate elsewhere and for the control crystals, and overrides above both."""
+from analysis.sweep.presets import SMALL_MU_RATE, grid_cases, make_case
+
+
+def test_small_mu_cases_run_at_the_paper_rate(tmp_path):
+    cases = {c["name"]: c["variables"] for c in grid_cases(tmp_path, "paper")}
+    assert len(cases) == 65
+    assert SMALL_MU_RATE == 1e-3
+    for name, v in cases.items():
+        mu = float(v["mu"])
+        if mu <= 0.01:
+            assert v["rate"] == "0.001" and v["post_yield"] == "0.0005", name
+        else:
+            assert "rate" not in v and v["post_yield"] == "0.05", name   # in.fast.lmp's v_core rate
+        assert v["Nx"] == "150" and v["Ny"] == "60"
+
+
+def test_controls_and_overrides(tmp_path):
+    ctrl = make_case(tmp_path, 0.93, 0.0, "paper", dislocation="no")["variables"]
+    assert "rate" not in ctrl and ctrl["dislocation"] == "no"
+    over = make_case(tmp_path, 0.93, 0.0, "paper", overrides={"rate": 0.01})["variables"]
+    assert over["rate"] == "0.01"
