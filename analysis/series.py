@@ -1,8 +1,11 @@
 """Read the time series a case writes (relax.csv, shear.csv).
 
-Columns (inputs/include/relax.lmp, shear.lmp): step,time,gamma,sxy_top,syy_top,sxy_bot,syy_bot,Zbar,ke.
-Stresses are already divided by E (compute stress/wall ... modulus E). `time` is step*dt counted from the
-start of the relaxation; `gamma` is 0 during relaxation and rate*(t - t0) from the start of shear.
+Columns (inputs/include/relax.lmp, shear.lmp): step,time,gamma,sxy_top,syy_top,sxy_bot,syy_bot,Zbar,ke,
+core_x,core_n. Stresses are already divided by E (compute stress/wall ... modulus E). `time` is step*dt counted
+from the start of the relaxation; `gamma` is 0 during relaxation and rate*(t - t0) from the start of shear.
+core_x (m, unwrapped across the periodic box) and core_n (defect particles in the interface band) come from
+compute dislocation/core; core_x is NaN where core_n is 0 (no core). CSVs written before those two columns
+existed are still read: the missing optional columns come back filled with NaN.
 
     s = read_series("runs/case/shear.csv")      # numpy structured array, one field per column
     s["gamma"], s["sxy_top"], ...
@@ -14,16 +17,18 @@ from pathlib import Path
 import numpy as np
 
 COLUMNS = ("step", "time", "gamma", "sxy_top", "syy_top", "sxy_bot", "syy_bot", "Zbar", "ke")
+OPTIONAL_COLUMNS = ("core_x", "core_n")   # appended 2026-12-14; NaN when a CSV predates them
 
 
 class SeriesError(ValueError):
     """A CSV that is not a case time series (missing columns, unparsable values)."""
 
 
-def read_series(path, required=COLUMNS):
+def read_series(path, required=COLUMNS, optional=OPTIONAL_COLUMNS):
     """Read a case CSV into a numpy structured array (float64 fields, `step` as int64).
 
-    The header line names the columns (any order, extra columns kept). Blank lines are skipped; a
+    The header line names the columns (any order, extra columns kept); a column of `optional` that the
+    header lacks is added after the file's columns, filled with NaN. Blank lines are skipped; a
     truncated last line (a run still writing, or killed) is dropped rather than failing. Raises
     SeriesError when a column of `required` is missing or a complete line does not parse.
     Returns an array of length 0 (with the header's fields) for a file holding only the header.
@@ -57,8 +62,11 @@ def read_series(path, required=COLUMNS):
         k = names.index("step")
         last = {row[k]: row for row in rows}
         rows = [last[step] for step in sorted(last)]
-    dtype = [(n, np.int64 if n == "step" else np.float64) for n in names]
+    absent = [c for c in optional if c not in names]
+    dtype = [(n, np.int64 if n == "step" else np.float64) for n in names + absent]
     out = np.zeros(len(rows), dtype=dtype)
+    for n in absent:
+        out[n] = np.nan
     if rows:
         data = np.array(rows, dtype=np.float64)
         for k, n in enumerate(names):
@@ -66,9 +74,9 @@ def read_series(path, required=COLUMNS):
     return out
 
 
-def read_series_dict(path, required=COLUMNS):
+def read_series_dict(path, required=COLUMNS, optional=OPTIONAL_COLUMNS):
     """Same as read_series, as {column name: 1-d numpy array}."""
-    arr = read_series(path, required=required)
+    arr = read_series(path, required=required, optional=optional)
     return {n: np.array(arr[n]) for n in arr.dtype.names}
 
 

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "compute_coord_mean.h"
+#include "compute_dislocation_core.h"
 #include "compute_stress_wall.h"
 #include "fix_dislocation_lattice.h"
 #include "fix_stress_wall_store.h"
@@ -54,6 +55,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       (void *) &fix_creator<FixStressWallStore>);
   add(reg, lmp, handle, "compute", "coord/mean", "contacts per particle and their group mean",
       (void *) &compute_creator<ComputeCoordMean>);
+  add(reg, lmp, handle, "compute", "dislocation/core", "position, width and defect count of the dislocation core",
+      (void *) &compute_creator<ComputeDislocationCore>);
   add(reg, lmp, handle, "compute", "stress/wall", "shear and normal stress on two wall groups",
       (void *) &compute_creator<ComputeStressWall>);
   add(reg, lmp, handle, "pair", "granular/hmt", "Hertz-Mindlin-Tsuji-Coulomb granular contacts, one material, 2d",

@@ -3,10 +3,11 @@
 set -euo pipefail
 out=$(printf 'plugin load %s\nplugin list\n' "$DISLOCATION_PLUGIN" | "$LMP_BINARY" -log none -echo none)
 for style in "fix style plugin dislocation/lattice" "fix style plugin STRESS/WALL/STORE" \
-             "compute style plugin coord/mean" "compute style plugin stress/wall" \
+             "compute style plugin coord/mean" "compute style plugin dislocation/core" \
+             "compute style plugin stress/wall" \
              "pair style plugin granular/hmt"; do
   grep -qF "$style" <<<"$out" || { echo "FAIL: '$style' missing from plugin list"; echo "$out"; exit 1; }
 done
 n=$(grep -c 'style plugin' <<<"$out")
-[ "$n" -eq 5 ] || { echo "FAIL: expected 5 plugin styles, found $n"; echo "$out"; exit 1; }
-echo "plugin registers its 5 styles"
+[ "$n" -eq 6 ] || { echo "FAIL: expected 6 plugin styles, found $n"; echo "$out"; exit 1; }
+echo "plugin registers its 6 styles"

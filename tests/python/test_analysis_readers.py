@@ -31,6 +31,24 @@ def test_series(tmp_path):
         read_series(tmp_path / "bad.csv")
 
 
+
+def test_series_core_columns_new_and_old(tmp_path):
+    """The deck's rows end with core_x,core_n (compute dislocation/core); a CSV from before them reads too,
+    with those columns NaN; 'nan' (no core) parses."""
+    new = tmp_path / "new.csv"
+    new.write_text(HEADER.strip() + ",core_x,core_n\n100,0.1,0,1e-4,0.02,3e-4,0.04,6,1e-9,0.0123,14\n"
+                   "200,0.2,0.001,2e-4,0.02,4e-4,0.04,5.9,2e-9,-nan,0\n")
+    s = read_series(new)
+    assert s["core_x"][0] == 0.0123 and s["core_n"][0] == 14
+    assert np.isnan(s["core_x"][1]) and s["core_n"][1] == 0
+    old = tmp_path / "old.csv"
+    old.write_text(HEADER + "100,0.1,0,1e-4,0.02,3e-4,0.04,6,1e-9\n")
+    s = read_series(old)
+    assert s.dtype.names[-2:] == ("core_x", "core_n") and np.isnan(s["core_x"]).all() and np.isnan(s["core_n"]).all()
+    assert s["Zbar"][0] == 6.0
+    assert "core_x" not in read_series(old, optional=()).dtype.names
+    assert set(read_series_dict(old)) >= {"core_x", "core_n"}
+
 def frame_text(step, rows, box=((0.0, 10.0), (0.0, 5.0), (-1.0, 1.0))):
     head = (f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(rows)}\nITEM: BOX BOUNDS pp ff pp\n"
             + "".join(f"{lo} {hi}\n" for lo, hi in box) + "ITEM: ATOMS id type x y radius c_coord\n")
