@@ -14,7 +14,8 @@ Each frame is a dict:
     columns   {name: 1-d array}; 'id', 'type', 'mol', 'proc' are int64, every other column float64
 
 A truncated last frame (run still writing, or killed) is dropped; a malformed complete frame raises
-DumpError.
+DumpError. On big dumps, frame_steps(path) lists the timesteps without parsing atom lines and
+iter_dump_steps(path, steps) parses only the frames of the given timesteps.
 """
 from pathlib import Path
 
@@ -107,6 +108,52 @@ def iter_dump(path):
             return  # truncated last frame
         frame, pos = parsed
         yield frame
+
+
+def _frame_starts(lines, path):
+    """(line index, timestep) of each complete frame's header, without parsing its atom lines."""
+    pos, n = 0, len(lines)
+    while pos < n:
+        if not lines[pos].strip():
+            pos += 1
+            continue
+        if not lines[pos].startswith("ITEM: TIMESTEP"):
+            raise DumpError(f"{path}: expected 'ITEM: TIMESTEP' at line {pos + 1}, got {lines[pos]!r}")
+        if pos + 4 > n:
+            return
+        try:
+            timestep, natoms = int(lines[pos + 1].split()[0]), int(lines[pos + 3])
+        except (ValueError, IndexError):
+            raise DumpError(f"{path}: malformed frame header near line {pos + 1}") from None
+        end = pos + 9 + natoms
+        if end > n or (end == n and natoms and len(lines[-1].split()) < len(lines[pos + 8].split()) - 2):
+            return  # truncated last frame
+        yield pos, timestep
+        pos = end
+
+
+def frame_steps(path):
+    """Timesteps of the complete frames of a dump, in file order (atom lines are not parsed)."""
+    path = Path(path)
+    return [step for _, step in _frame_starts(path.read_text().splitlines(), path)]
+
+
+def iter_dump_steps(path, steps):
+    """Yield, in file order, the complete frames whose timestep is in `steps`; other frames are skipped
+    without being parsed. A timestep written more than once (a resumed run appends; the deck's final
+    write_dump repeats the last snapshot's step) gives its last frame only."""
+    path = Path(path)
+    wanted = set(int(s) for s in steps)
+    lines = path.read_text().splitlines()
+    last = {}
+    for pos, step in _frame_starts(lines, path):
+        if step in wanted:
+            last[step] = pos
+    for pos in sorted(last.values()):
+        parsed = _parse_frame(lines, pos, path)
+        if parsed is None:
+            return
+        yield parsed[0]
 
 
 def read_dump(path):
