@@ -8,7 +8,7 @@ EllipseCollection: offsets and colours), not redrawn from scratch.
 CLI:  /usr/bin/python3 -m analysis.animate CASE_DIR [--out FILE] [--frames N] [--fps F] [--width PX]
           [--format mp4|gif] [--quiet]
 Defaults: CASE_DIR/shear.mp4, at most 200 frames evenly spread over shear.dump, 12 frames/s, 1280 px wide
-(height from the box: 800 px for the paper's 150 x 60 crystal); progress on stderr.
+(height from the box: 840 px for the paper's 150 x 60 crystal); progress on stderr.
 """
 import argparse
 import json

@@ -117,10 +117,11 @@ class DiscArtist:
 
 
 class CoreMarker:
-    """The dislocation core drawn as ⊥ (white halo) at a Core's (x, y); hidden when the core is None."""
+    """The dislocation core drawn as ⊥ (white halo), its foot on the upper interface row above the core's
+    (x, y) so that the red particles stay visible; hidden when the core is None."""
 
     def __init__(self, ax, fontsize=24, colour="k", zorder=5):
-        self.text = ax.text(0.0, 0.0, r"$\perp$", fontsize=fontsize, color=colour, ha="center", va="center",
+        self.text = ax.text(0.0, 0.0, r"$\perp$", fontsize=fontsize, color=colour, ha="center", va="bottom",
                             zorder=zorder, path_effects=[pe.withStroke(linewidth=3, foreground="w")])
         self.text.set_visible(False)
 
@@ -128,5 +129,6 @@ class CoreMarker:
         if core is None:
             self.text.set_visible(False)
         else:
-            self.text.set_position((core.x * MM, core.y * MM))
+            lift = 0.5 * np.sqrt(3.0) / 2.0 * core.spacing + 0.5 * core.spacing    # row centre + a radius
+            self.text.set_position((core.x * MM, (core.y + lift) * MM))
             self.text.set_visible(True)

@@ -28,6 +28,7 @@ import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
+from .case_summary import parse_log  # noqa: E402
 from .core import find_core  # noqa: E402
 from .discs import COLOURS, MM, CoreMarker, DiscArtist  # noqa: E402
 from .dump import frame_steps, iter_dump_steps, last_frame  # noqa: E402
@@ -43,8 +44,8 @@ class FigureError(RuntimeError):
 # ---- cases ---------------------------------------------------------------------------------------------
 
 def case_params(case_dir):
-    """(alpha, mu) of a case directory from case.json (sweeps) or its name (a<alpha>_mu<mu>); None if
-    neither gives them, or for a control crystal (_nodisl)."""
+    """(alpha, mu) of a case directory from case.json (sweeps), its name (a<alpha>_mu<mu>) or its
+    log.lammps; None if none gives them, or for a control crystal (_nodisl)."""
     case_dir = Path(case_dir)
     cj = case_dir / "case.json"
     if cj.exists():
@@ -61,7 +62,27 @@ def case_params(case_dir):
             return float(m["alpha"]), float(m["mu"])
         except ValueError:
             return None
-    return None
+    return _params_from_log(case_dir / "log.lammps")
+
+
+_HMT_COEFF_RE = re.compile(r"^pair_coeff\s+\*\s+\*\s+\S+\s+\S+\s+\S+\s+(\S+)\s*$")
+
+
+def _params_from_log(log):
+    """(alpha, mu) from a case's log.lammps (analysis.case_summary.parse_log; mu of pair granular/hmt,
+    whose pair_coeff is 'E e nu mu', read here), None if absent or not a dislocated crystal."""
+    if not log.exists():
+        return None
+    p = parse_log(log)
+    if p.get("dislocation", "yes") != "yes" or "alpha" not in p:
+        return None
+    mu = p.get("mu")
+    if mu is None:
+        for ln in log.read_text(errors="replace").splitlines():
+            m = _HMT_COEFF_RE.match(ln.strip())
+            if m and "$" not in ln:
+                mu = float(m[1])
+    return None if mu is None else (float(p["alpha"]), float(mu))
 
 
 def _is_case(path):
@@ -130,7 +151,7 @@ def _legend_handles(core_label=True):
     return h
 
 
-def _panel(ax, frame, title, window=None, edge_width=0.2, fontsize=16):
+def _panel(ax, frame, title, window=None, edge_width=0.2, fontsize=12):
     DiscArtist(ax, frame, edge_width=edge_width)
     core = find_core(frame) if "c_coord" in frame["columns"] else None
     CoreMarker(ax, fontsize=fontsize).update(core)
@@ -171,8 +192,9 @@ def plot_fig1b(cases, png, mu=0.1, window=None, dpi=150, width_in=7.0):
                      "core_width": None if core is None else core.width,
                      "core_n": 0 if core is None else core.n_defects})
     axes[-1, 0].set_xlabel("x (mm)", fontsize=7)
+    height = fig.get_size_inches()[1]
     fig.legend(handles=_legend_handles(), loc="lower center", ncol=4, fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    fig.tight_layout(rect=(0, 0.3 / height, 1, 1 - 0.1 / height))
     fig.savefig(png, dpi=dpi)
     plt.close(fig)
     return info
@@ -201,13 +223,15 @@ def plot_fig2a(cases, png, gamma=0.13, window=None, dpi=150, panel_w=3.2):
             frame, g, reached = picked[(a, m)]
             note = "" if reached else " (run ended)"
             _panel(ax, frame, rf"$\alpha$ = {a:g}, $\mu$ = {m:g}, $\gamma$ = {g:.3f}{note}", window=window,
-                   edge_width=0.1, fontsize=10)
+                   edge_width=0.1, fontsize=9)
             ax.set_xticks([])
             ax.set_yticks([])
             info.append({"alpha": a, "mu": m, "gamma": g, "reached": reached, "step": frame["timestep"]})
     fig.suptitle(rf"structures at $\gamma \simeq$ {gamma:g}", fontsize=9)
-    fig.legend(handles=_legend_handles(), loc="lower center", ncol=4, fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, 0.03, 1, 0.97))
+    height = fig.get_size_inches()[1]
+    ncol = 4 if len(mus) > 1 else 2
+    fig.legend(handles=_legend_handles(), loc="lower center", ncol=ncol, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, (0.3 if ncol == 4 else 0.5) / height, 1, 1 - 0.25 / height))
     fig.savefig(png, dpi=dpi)
     plt.close(fig)
     return info

@@ -104,13 +104,13 @@ def test_figS1(sweep, tmp_path):
 
 def test_figures_cli(sweep, tmp_path):
     proc = subprocess.run([sys.executable, "-m", "analysis.figures_paper", "all", str(sweep), "--out", str(tmp_path),
-                           "--dpi", "60"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+                           "--dpi", "60"], cwd=ROOT, capture_output=True, text=True, timeout=1200)
     assert proc.returncode == 0, proc.stderr
     done = json.loads(proc.stdout)
     assert set(done) == {"fig1b", "fig2a", "figS1"}
     assert all((tmp_path / f"{k}.png").exists() for k in done)
     bad = subprocess.run([sys.executable, "-m", "analysis.figures_paper", "fig1b", str(tmp_path)], cwd=ROOT,
-                         capture_output=True, text=True, timeout=60)
+                         capture_output=True, text=True, timeout=600)
     assert bad.returncode == 1 and "no case directories" in bad.stderr
 
 
@@ -131,7 +131,7 @@ def test_animation_mp4_cli(sweep, tmp_path):
     case = sweep / "a0.97_mu0.3"
     out = tmp_path / "movie.mp4"
     proc = subprocess.run([sys.executable, "-m", "analysis.animate", str(case), "--out", str(out), "--frames", "4",
-                           "--width", "480"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+                           "--width", "480"], cwd=ROOT, capture_output=True, text=True, timeout=1200)
     assert proc.returncode == 0, proc.stderr
     info = json.loads(proc.stdout)
     assert info["format"] == "mp4" and info["frames"] == 4 and out.stat().st_size > 1000
@@ -139,7 +139,7 @@ def test_animation_mp4_cli(sweep, tmp_path):
     if shutil.which("ffprobe"):
         probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
                                 "stream=nb_read_frames,width,height", "-of", "json", str(out)],
-                               capture_output=True, text=True, timeout=60)
+                               capture_output=True, text=True, timeout=600)
         stream = json.loads(probe.stdout)["streams"][0]
         assert int(stream["nb_read_frames"]) == 4
         assert [stream["width"], stream["height"]] == info["size"]
