@@ -16,7 +16,7 @@ LAYERS = {
     "measures": ("core", "hexatic", "yield_point", "coordination", "classify"),
     "results": ("case_summary", "sweep.presets", "sweep.cases", "sweep.launch", "sweep.results", "sweep.runner",
                 "sweep.muc", "claims", "rate_study"),
-    "figures": ("plots", "sweep_figures"),
+    "figures": ("plots", "sweep_figures", "discs", "figures_paper", "animate"),
     "cli": ("sweep.cli", "sweep.__main__"),
 }
 LEVEL = {m: k for k, names in enumerate(LAYERS.values()) for m in names}
