@@ -13,7 +13,7 @@ import numpy as np
 from matplotlib.collections import EllipseCollection
 from matplotlib.colors import to_rgba
 
-from .core import BULK_TYPES
+from .atom_types import BULK_TYPES
 
 MM = 1.0e3
 COLOURS = {"six": "#f5d000", "fewer": "#d62728", "more": "#1f5fd6", "wall": "#9a9a9a"}

@@ -28,7 +28,7 @@ import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
-from .case_summary import parse_log  # noqa: E402
+from .lammps_log import deck_parameters  # noqa: E402
 from .core import find_core  # noqa: E402
 from .discs import COLOURS, MM, CoreMarker, DiscArtist  # noqa: E402
 from .dump import frame_steps, iter_dump_steps, last_frame  # noqa: E402
@@ -69,11 +69,11 @@ _HMT_COEFF_RE = re.compile(r"^pair_coeff\s+\*\s+\*\s+\S+\s+\S+\s+\S+\s+(\S+)\s*$
 
 
 def _params_from_log(log):
-    """(alpha, mu) from a case's log.lammps (analysis.case_summary.parse_log; mu of pair granular/hmt,
+    """(alpha, mu) from a case's log.lammps (analysis.lammps_log.deck_parameters; mu of pair granular/hmt,
     whose pair_coeff is 'E e nu mu', read here), None if absent or not a dislocated crystal."""
     if not log.exists():
         return None
-    p = parse_log(log)
+    p = deck_parameters(log)
     if p.get("dislocation", "yes") != "yes" or "alpha" not in p:
         return None
     mu = p.get("mu")

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 COLUMNS = ("step", "time", "gamma", "sxy_top", "syy_top", "sxy_bot", "syy_bot", "Zbar", "ke")
-OPTIONAL_COLUMNS = ("core_x", "core_n")   # appended 2026-12-14; NaN when a CSV predates them
+OPTIONAL_COLUMNS = ("core_x", "core_n")   # NaN when a CSV predates them
 
 
 class SeriesError(ValueError):

@@ -76,7 +76,7 @@ def test_csv_columns_have_one_source():
     names = [m[1] or m[2] for m in (re.fullmatch(r"\$\((?:(step)|v_(\w+)(?::%\.10g)?)\)", f) for f in row)]
     assert names == header
     assert [t[2:] if t.startswith("v_") else t for t in thermo] == header
-    assert tuple(header) == series.COLUMNS
+    assert tuple(header) == series.COLUMNS + series.OPTIONAL_COLUMNS    # the deck writes both
     for deck in ("relax.lmp", "shear.lmp"):
         text = (INC / deck).read_text()
         assert "$(step),$(v_" not in text, f"{deck} writes its own copy of the row"
