@@ -77,10 +77,11 @@ def test_csv_columns_have_one_source():
     assert names == header
     assert [t[2:] if t.startswith("v_") else t for t in thermo] == header
     assert tuple(header) == series.COLUMNS + series.OPTIONAL_COLUMNS    # the deck writes both
-    for deck in ("relax.lmp", "shear.lmp"):
+    # relax.lmp: the series, its last row, and the single row of a relaxed state read back (resume relaxed)
+    for deck, uses in (("relax.lmp", 3), ("shear.lmp", 2)):
         text = (INC / deck).read_text()
         assert "$(step),$(v_" not in text, f"{deck} writes its own copy of the row"
-        assert len(re.findall(r"print\b.*\$\{series_row\}", text)) == 2, deck
+        assert len(re.findall(r"print\b.*\$\{series_row\}", text)) == uses, deck
 
 
 def test_atom_types_have_one_source():
