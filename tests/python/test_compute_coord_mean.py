@@ -249,3 +249,38 @@ plugin load ${plugin}
 compute coord all coord/mean
 """
     expect_error(script, tmp_path, ["Compute coord/mean requires per-atom radius"])
+
+
+HALT = """plugin load ${{plugin}}
+read_restart {restart}
+reset_timestep 0
+comm_modify vel yes
+{model}
+compute coord bulk coord/mean
+fix integrate bulk nve/sphere
+fix plane all enforce2d
+# the deck's stop rules: fix halt ... error continue ends a run mid-way; the next run starts on the same step
+variable stop equal step>=37
+fix stop all halt 1 v_stop > 0.5 error continue
+dump d all custom 1 coord.dump id type x y radius c_coord
+dump_modify d sort id format float %.17g
+run 400
+unfix stop
+run 80 upto
+"""
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_counts_valid_after_a_mid_run_halt(configs, tmp_path, nprocs):
+    """Regression (docs/reproduction.md: Zbar wrong after a halt, when the compute used an occasional list): in
+    a flowing crystal, every frame before and after a fix halt ... error continue equals the brute-force count
+    from its positions and radii."""
+    run_script(HALT.format(restart=configs["sheared"], model=model_script()), tmp_path, nprocs=nprocs, timeout=600)
+    snaps = read_dump(tmp_path / "coord.dump")
+    steps = [s["step"] for s in snaps]
+    # the halted run ends on step 37 (LAMMPS does not dump that step again at the next setup); the frames
+    # after it come from the run that follows the halt (the first ones before any re-neighbouring)
+    assert steps == list(range(0, 81)), steps
+    for snap in snaps:
+        bulk = snap["data"]["type"] == 1
+        assert np.array_equal(snap["data"]["c_coord"][bulk], numpy_contacts(snap)[bulk]), snap["step"]
