@@ -173,6 +173,8 @@ def main(argv=None):
     r.add_argument("--out", default="runs/small_mu")
     r.add_argument("--np", type=int, default=2)
     r.add_argument("--partitions", type=int, default=2)
+    r.add_argument("--rates", type=float, nargs="+", help="shear only at these of the study's rates "
+                   "(the relaxing first rate always runs)")
     t = sub.add_parser("table", help="print (and optionally write) the rate table")
     t.add_argument("--out", default="runs/small_mu")
     t.add_argument("--csv")
@@ -186,6 +188,8 @@ def main(argv=None):
         return 0
     if args.cmd == "run":
         first, rest = study_cases(args.out)
+        if args.rates:
+            rest = [c for c in rest if float(c["variables"]["rate"]) in args.rates]
         for batch in (first, rest):
             res = run_cases(batch, nprocs=args.np, partitions=args.partitions)
             if res["failed"]:
