@@ -95,8 +95,9 @@ def test_on_error_next_returns_without_an_error_exit(tmp_path):
     assert not (tmp_path / "relax.csv").exists()
 
 
-def test_resume_without_restart_file_is_rejected(tmp_path):
-    proc = run_case(tmp_path, check=False, Nx=10, Ny=6, resume="yes", restart_file=tmp_path / "missing.restart")
+@pytest.mark.parametrize("resume", ["yes", "relaxed"])
+def test_resume_without_restart_file_is_rejected(tmp_path, resume):
+    proc = run_case(tmp_path, check=False, Nx=10, Ny=6, resume=resume, restart_file=tmp_path / "missing.restart")
     out = proc.stdout + proc.stderr
     assert proc.returncode == 1 and "ERROR" in out and "missing.restart" in out, out[-1500:]
-    assert "deck variable restart_file" in out and "does not exist (resume yes)" in out
+    assert "deck variable restart_file" in out and f"does not exist (resume {resume})" in out
