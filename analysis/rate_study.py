@@ -107,7 +107,7 @@ def table(out, csv_path=None):
                         ref = row
             for row in block:
                 r, s = (ref or {}).get("sigma_xy_star_over_E"), row["sigma_xy_star_over_E"]
-                row["err_vs_paper_rate"] = abs(s - r) / abs(r) if (r and s is not None) else None
+                row["err_vs_paper_rate"] = (s - r) / abs(r) if (r and s is not None) else None
             rows += block
     if csv_path:
         cols = list(rows[0]) if rows else []

@@ -161,9 +161,17 @@ def relaxed_pair(tmp_path_factory):
     return run_pair(tmp_path_factory.mktemp("relax"), 20, 10, 0.93, True, relax_steps=5000, out_every=100)
 
 
+def last_row_per_step(rows):
+    """The deck evaluates the relaxed state once more after writing relaxed.restart (run 0): a fix print of
+    the caller's repeats that step; readers keep the last row of a step, as for the deck's own CSVs."""
+    steps = rows[:, 0]
+    keep = np.append(steps[1:] != steps[:-1], True)
+    return rows[keep]
+
+
 def test_relaxation_series_agree(relaxed_pair):
     pdir, ddir = relaxed_pair
-    a, b = np.loadtxt(pdir / "hiprec.txt"), np.loadtxt(ddir / "hiprec.txt")
+    a, b = last_row_per_step(np.loadtxt(pdir / "hiprec.txt")), last_row_per_step(np.loadtxt(ddir / "hiprec.txt"))
     assert a.shape == b.shape and a.shape[0] == 51
     assert np.array_equal(a[:, 0], b[:, 0])
     worst = {}
