@@ -96,8 +96,10 @@ def test_figures_from_tiny(tiny):
         assert img.shape[0] > 300 and img.shape[1] > 500, (p, img.shape)
         rgb = img[..., :3]
         assert np.std(rgb) > 0.05, p                       # not blank
-        # drawn content beyond white background and axes: some pixels are coloured (not grey)
-        assert np.mean(np.ptp(rgb, axis=-1) > 0.2) > 1e-3, p
+        # drawn content beyond white background and axes: some pixels are coloured (not grey); fig4 and
+        # no_yield.png may hold only the one or two cases that have (or lack) a first drop
+        coloured = np.mean(np.ptp(rgb, axis=-1) > 0.2)
+        assert coloured > (1e-3 if p.name in ("fig2b_zbar.png", "fig3_alpha0.93.png", "muc_vs_alpha.png") else 1e-4), p
 
 
 def _lmp_pids_in(work):
