@@ -59,13 +59,14 @@ PRESETS = {
     # rule), with the rate per regime (docs/reproduction.md, "Rate convergence"):
     #   mu >= 0.03: the fast deck's rate (dislocation speed 0.52 m/s, 0.0706/s), 0.05 strain after the first drop
     #     for the glide/breakage classifier, snapshots every 0.01;
-    #   mu <= 0.01 (the Peierls and crossover regime): SMALL_MU_RATE, 4 Peierls periods after the first drop.
+    #   mu <= 0.01 (the Peierls and crossover regime): SMALL_MU_RATE, 4 Peierls periods after the first drop,
+    #     capped at strain 0.02 (first drops come by 0.006; at alpha = 0.99 there may be none above the floor).
     # Control crystals (no dislocation, no Peierls regime) always use the fast rate.
     "paper": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, post_yield=0.05,
                        snap_strain=0.01, restart_every=20000),
-        regimes=((0.01, dict(rate=SMALL_MU_RATE, post_yield=5e-4, snap_strain=1, restart_every=100000)),),
+        regimes=((0.01, dict(rate=SMALL_MU_RATE, post_yield=5e-4, strain=0.02, snap_strain=1, restart_every=100000)),),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         about="Nx=150, Ny=60 (9030 particles), the fast protocol (inputs/in.fast.lmp) with the rate set per "
               f"regime (mu <= 0.01: {SMALL_MU_RATE}/s), shear until after the first drop",

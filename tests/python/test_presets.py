@@ -10,7 +10,7 @@ def test_small_mu_cases_run_at_the_paper_rate(tmp_path):
     for name, v in cases.items():
         mu = float(v["mu"])
         if mu <= 0.01:
-            assert v["rate"] == "0.001" and v["post_yield"] == "0.0005", name
+            assert v["rate"] == "0.001" and v["post_yield"] == "0.0005" and v["strain"] == "0.02", name
         else:
             assert "rate" not in v and v["post_yield"] == "0.05", name   # in.fast.lmp's v_core rate
         assert v["Nx"] == "150" and v["Ny"] == "60"
