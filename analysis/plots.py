@@ -26,7 +26,7 @@ from matplotlib.patches import Patch  # noqa: E402
 from .core import BULK_TYPES, find_core  # noqa: E402
 from .dump import read_dump  # noqa: E402
 from .series import gamma_at_step, read_series, wall_mean  # noqa: E402
-from .yield_point import yield_from_series  # noqa: E402
+from .yield_point import yield_from_series, yield_rule_of_case  # noqa: E402
 
 COLOURS = {"six": "#f5d000", "fewer": "#d62728", "more": "#1f5fd6", "wall": "#9a9a9a"}
 MM = 1.0e3  # plots are in mm (the dumps are SI)
@@ -151,7 +151,9 @@ def case_plots(case_dir, all_frames=False):
     if (case / "shear.csv").exists():
         series = read_series(case / "shear.csv")
         if len(series):
-            plot_series(series, case / "series.png", title=f"{case.name}: shear")
+            # the yield point under the case's own rule, as in its summary.json
+            yp = yield_from_series(series, **yield_rule_of_case(case))
+            plot_series(series, case / "series.png", yield_point=yp, title=f"{case.name}: shear")
             written["series"] = case / "series.png"
     if (case / "relaxed.dump").exists():
         frames = read_dump(case / "relaxed.dump")
