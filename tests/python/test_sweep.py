@@ -136,7 +136,7 @@ def test_kill_mid_case_then_resume(tmp_path):
         except (OSError, ValueError, IndexError):
             return False
         return last > max(steps)
-    while time.time() - t0 < 300 and victim is None:     # generous: the cores may be shared
+    while time.time() - t0 < 300 and victim is None and proc.poll() is None:   # 300 s: the cores may be shared
         for cdir in sorted(out.glob("a*_mu*")):
             if (cdir / "done.json").exists():
                 continue
@@ -144,11 +144,18 @@ def test_kill_mid_case_then_resume(tmp_path):
                 victim = cdir
                 break
         time.sleep(0.02)
-    assert victim is not None, "no case got past a shear restart with another finished within 300 s"
+    assert victim is not None, ("no case got past a shear restart with another finished within 300 s "
+                                f"(sweep exit status {proc.poll()})")
+    # the deck itself writes done.json, so the LAMMPS ranks go first: a rank outliving the runner could
+    # otherwise finish the victim. Open MPI puts its ranks in their own process group: found by pid.
+    work = out / ".sweep"
+    for pid in _lmp_pids_in(work):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    # Open MPI puts its ranks in their own process group: stop the ones left over (by pid)
-    work = out / ".sweep"
     for _ in range(50):
         pids = _lmp_pids_in(work)
         if not pids:
