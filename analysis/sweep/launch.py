@@ -59,8 +59,12 @@ def write_driver(work, launches):
         "clear\n"
         "next sweep_case\n"
         "jump SELF sweep_loop\n", driver)
+    # the cases' relative includes resolve through this link: it must name this checkout's inputs/, not
+    # those of the checkout an earlier launch in the same directory came from
     link = work / "inputs"
-    if not link.exists():
+    if link.is_symlink() and Path(os.readlink(link)) != ROOT / "inputs":
+        link.unlink()
+    if not link.is_symlink():
         link.symlink_to(ROOT / "inputs")
     return driver
 

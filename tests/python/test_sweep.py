@@ -356,6 +356,14 @@ def test_driver_files(tmp_path):
         assert f"variable {name} delete" in case1
     assert case1.index("variable alpha delete") < case1.index("variable alpha index 0.93")
     assert case1[-2].startswith("include ") and case1[-2].endswith("in.dislocation.lmp")
+    # the work folder's inputs link names this checkout's inputs/, even if an earlier launch from another
+    # checkout left one naming its own (the cases would silently run that checkout's decks)
+    link = tmp_path / "work" / "inputs"
+    assert link.resolve() == (ROOT / "inputs").resolve()
+    link.unlink()
+    link.symlink_to(tmp_path)
+    write_driver(tmp_path / "work", launch)
+    assert link.resolve() == (ROOT / "inputs").resolve()
     assert layout(2, 2, 5) == (2, 1)
     assert layout(2, 2, 1) == (1, 2)
     assert layout(4, 2, 9) == (2, 2)
