@@ -8,9 +8,24 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
   message(FATAL_ERROR "In-source builds are not allowed: use cmake -S . -B build")
 endif()
 
-set(LAMMPS_SOURCE_DIR "${CMAKE_SOURCE_DIR}/.deps/lammps" CACHE PATH
+# the bootstrap's LAMMPS releases (scripts/lammps-releases): the first line is the default
+file(STRINGS "${CMAKE_SOURCE_DIR}/scripts/lammps-releases" _release_lines REGEX "^[^#]")
+list(GET _release_lines 0 _default_line)
+string(REGEX MATCH "^[^ \t]+" _default_release "${_default_line}")
+set(LAMMPS_RELEASE "${_default_release}" CACHE STRING
+    "release built by scripts/bootstrap whose source and lmp are the defaults of LAMMPS_SOURCE_DIR and LAMMPS_BINARY")
+set(_release_deps "")
+foreach(_line ${_release_lines})
+  if(_line MATCHES "^${LAMMPS_RELEASE}[ \t]+([^ \t]+)")
+    set(_release_deps "${CMAKE_SOURCE_DIR}/${CMAKE_MATCH_1}")
+  endif()
+endforeach()
+if(NOT _release_deps)
+  message(FATAL_ERROR "LAMMPS_RELEASE=${LAMMPS_RELEASE} is not in scripts/lammps-releases")
+endif()
+set(LAMMPS_SOURCE_DIR "${_release_deps}/lammps" CACHE PATH
     "LAMMPS source tree (top level, holding src/) of the lmp that loads the plugin")
-set(LAMMPS_BINARY "${CMAKE_SOURCE_DIR}/.deps/prefix/bin/lmp" CACHE FILEPATH "lmp executable the tests run")
+set(LAMMPS_BINARY "${_release_deps}/prefix/bin/lmp" CACHE FILEPATH "lmp executable the tests run")
 set(LAMMPS_SIZES "smallbig" CACHE STRING "LAMMPS integer sizes of that lmp: smallbig, bigbig or smallsmall")
 set(MPIEXEC_EXTRA_FLAGS "" CACHE STRING "extra flags for mpirun in the tests (e.g. --allow-run-as-root)")
 option(ENABLE_SANITIZERS "build the plugin with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -19,12 +34,36 @@ if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/lammps.h" OR NOT EXISTS "${LAMMPS_SOURCE
   message(FATAL_ERROR "LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR} is not a LAMMPS source tree with src/lammps.h "
                       "and src/lammpsplugin.h (run scripts/bootstrap, or pass -D LAMMPS_SOURCE_DIR=...)")
 endif()
+# the tree's version as YYYYMMDD, from its version.h (#define LAMMPS_VERSION "4 Jul 2026"), for
+# lammps_plugin/lammps_compat.h
+file(STRINGS "${LAMMPS_SOURCE_DIR}/src/version.h" _version_line REGEX "^#define LAMMPS_VERSION ")
+if(NOT _version_line MATCHES "\"([0-9]+) ([A-Z][a-z][a-z]) ([0-9][0-9][0-9][0-9])\"")
+  message(FATAL_ERROR "no LAMMPS_VERSION \"D Mon YYYY\" in ${LAMMPS_SOURCE_DIR}/src/version.h")
+endif()
+set(_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
+list(FIND _months "${CMAKE_MATCH_2}" _month)
+math(EXPR LAMMPS_VERSION_NUMBER "${CMAKE_MATCH_3} * 10000 + (${_month} + 1) * 100 + ${CMAKE_MATCH_1}")
+message(STATUS "LAMMPS version of ${LAMMPS_SOURCE_DIR}: ${LAMMPS_VERSION_NUMBER}")
+if(LAMMPS_VERSION_NUMBER GREATER 20211231 AND LAMMPS_VERSION_NUMBER LESS 20250204)
+  message(WARNING "LAMMPS ${LAMMPS_VERSION_NUMBER} is untested: the plugin is tested with 29 Sep 2021, "
+                  "4 Feb 2025 and 4 Jul 2026, and some interfaces changed between 2022 and 2025")
+endif()
+# pair granular/hmt still uses the neighbour-request and pair interfaces of 29 Sep 2021; its port to the
+# later releases is pending (issue #12), so it is left out of the plugin built against them
+if(LAMMPS_VERSION_NUMBER LESS 20220101)
+  set(WITH_GRANULAR_HMT ON)
+else()
+  set(WITH_GRANULAR_HMT OFF)
+  message(STATUS "pair granular/hmt left out: not ported to LAMMPS ${LAMMPS_VERSION_NUMBER} yet")
+endif()
+
 string(TOUPPER "${LAMMPS_SIZES}" _sizes)
 if(NOT _sizes MATCHES "^(SMALLBIG|BIGBIG|SMALLSMALL)$")
   message(FATAL_ERROR "LAMMPS_SIZES must be smallbig, bigbig or smallsmall, not ${LAMMPS_SIZES}")
 endif()
 
-set(CMAKE_CXX_STANDARD 11)
+# C++17: the headers of LAMMPS 2023 and later need it ([[nodiscard]], std::string_view, ...)
+set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(MPI_CXX_SKIP_MPICXX TRUE)
 find_package(MPI REQUIRED COMPONENTS CXX)
@@ -35,10 +74,14 @@ add_library(dislocationplugin MODULE
   lammps_plugin/fix_stress_wall_store.cpp
   lammps_plugin/compute_coord_mean.cpp
   lammps_plugin/compute_dislocation_core.cpp
-  lammps_plugin/compute_stress_wall.cpp
-  lammps_plugin/pair_granular_hmt.cpp)
+  lammps_plugin/compute_stress_wall.cpp)
+if(WITH_GRANULAR_HMT)
+  target_sources(dislocationplugin PRIVATE lammps_plugin/pair_granular_hmt.cpp)
+  target_compile_definitions(dislocationplugin PRIVATE DISLOCATION_WITH_GRANULAR_HMT)
+endif()
 target_include_directories(dislocationplugin PRIVATE "${LAMMPS_SOURCE_DIR}/src")
-target_compile_definitions(dislocationplugin PRIVATE LAMMPS_${_sizes})
+target_compile_definitions(dislocationplugin PRIVATE LAMMPS_${_sizes}
+                           DISLOCATION_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER})
 target_link_libraries(dislocationplugin PRIVATE MPI::MPI_CXX)
 target_compile_options(dislocationplugin PRIVATE -Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -1,7 +1,8 @@
 """Locate the project's lmp and plugin and run LAMMPS inputs (decks or inline scripts).
 
-Paths come from the environment (set by CTest and scripts/*) or default to the bootstrap's locations:
-LMP_BINARY, DISLOCATION_PLUGIN, MPIEXEC, MPIEXEC_EXTRA_FLAGS.
+Paths come from the environment (set by CTest and scripts/*) or default to the bootstrap's locations for the
+LAMMPS release LAMMPS_RELEASE (default: the first of scripts/lammps-releases): LMP_BINARY, DISLOCATION_PLUGIN,
+MPIEXEC, MPIEXEC_EXTRA_FLAGS.
 """
 import os
 import shlex
@@ -10,14 +11,26 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 DECK = ROOT / "inputs" / "in.dislocation.lmp"
+RELEASES = ROOT / "scripts" / "lammps-releases"
+
+
+def release_dirs(release=None):
+    """(deps, plugin build) directories of a LAMMPS release of scripts/lammps-releases: release, else
+    LAMMPS_RELEASE, else the first (the default)."""
+    rows = [line.split() for line in RELEASES.read_text().splitlines() if line.strip() and not line.startswith("#")]
+    release = release or os.environ.get("LAMMPS_RELEASE") or rows[0][0]
+    for name, deps, build in rows:
+        if name == release:
+            return ROOT / deps, ROOT / build
+    raise ValueError(f"LAMMPS release {release!r} is not in {RELEASES} ({', '.join(r[0] for r in rows)})")
 
 
 def lmp_binary():
-    return os.environ.get("LMP_BINARY", str(ROOT / ".deps" / "prefix" / "bin" / "lmp"))
+    return os.environ.get("LMP_BINARY") or str(release_dirs()[0] / "prefix" / "bin" / "lmp")
 
 
 def plugin_path():
-    return os.environ.get("DISLOCATION_PLUGIN", str(ROOT / "build" / "dislocationplugin.so"))
+    return os.environ.get("DISLOCATION_PLUGIN") or str(release_dirs()[1] / "dislocationplugin.so")
 
 
 def mpi_prefix(nprocs, always=False):

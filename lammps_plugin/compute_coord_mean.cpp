@@ -21,9 +21,9 @@
 #include "error.h"
 #include "force.h"
 #include "group.h"
+#include "lammps_compat.h"
 #include "memory.h"
 #include "neigh_list.h"
-#include "neigh_request.h"
 #include "neighbor.h"
 #include "pair.h"
 #include "update.h"
@@ -67,7 +67,7 @@ void ComputeCoordMean::compute_peratom()
 
   const NeighList *list = force->pair->list;
   // requests of the current run are kept as old_requests, indexed like the lists
-  if (list == nullptr || list->index >= neighbor->old_nrequest || !neighbor->old_requests[list->index]->size)
+  if (list == nullptr || list->index >= neighbor->old_nrequest || !Compat::request_size(neighbor->old_requests[list->index]))
     error->all(FLERR, "Compute coord/mean requires a pair style with a radius-sized neighbor list "
                "(e.g. pair_style granular)");
 
@@ -96,7 +96,7 @@ void ComputeCoordMean::compute_peratom()
   }
 
   // a half list holds each pair once: ghost tallies go back to their owners
-  if (force->newton_pair) comm->reverse_comm_compute(this);
+  if (force->newton_pair) Compat::reverse_comm(comm, this);
 
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++)

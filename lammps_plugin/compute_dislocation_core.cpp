@@ -39,7 +39,6 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
-#include "fix_store.h"
 #include "group.h"
 #include "modify.h"
 #include "update.h"
@@ -104,7 +103,8 @@ ComputeDislocationCore::ComputeDislocationCore(LAMMPS *lmp, int narg, char **arg
 
   // the unwrapping state; a fix STORE of the same ID read from a restart file gets its values back
   id_store = std::string(id) + "_STORE";
-  store = dynamic_cast<FixStore *>(modify->add_fix(id_store + " all STORE global " + std::to_string(NSTORE) + " 1"));
+  store = dynamic_cast<Compat::FixStoreGlobal *>(
+      modify->add_fix(id_store + " all " + Compat::store_global_style(NSTORE, 1)));
   if (store == nullptr) error->all(FLERR, "Compute dislocation/core: could not create its internal fix STORE");
 }
 
@@ -124,7 +124,7 @@ void ComputeDislocationCore::init()
 
   const int istore = modify->find_fix(id_store);
   if (istore < 0) error->all(FLERR, "Compute dislocation/core: its internal fix {} was deleted", id_store);
-  store = dynamic_cast<FixStore *>(modify->fix[istore]);
+  store = dynamic_cast<Compat::FixStoreGlobal *>(modify->fix[istore]);
   if (store == nullptr || store->vstore == nullptr)
     error->all(FLERR, "Compute dislocation/core: fix {} is not its internal fix STORE", id_store);
 

@@ -13,6 +13,7 @@ ComputeStyle(dislocation/core,ComputeDislocationCore);
 #define LMP_COMPUTE_DISLOCATION_CORE_H
 
 #include "compute.h"
+#include "lammps_compat.h"
 
 #include <string>
 #include <vector>
@@ -33,7 +34,7 @@ class ComputeDislocationCore : public Compute {
   double band, gap, spacing;        // values in use (set in init)
   int ideal;                        // contact number of an intact lattice site
   class Compute *coord;
-  class FixStore *store;            // {have_previous, previous wrapped x, unwrapped x}, kept in restarts
+  Compat::FixStoreGlobal *store;    // {have_previous, previous wrapped x, unwrapped x}, kept in restarts
   std::vector<double> local_x, all_x;
   std::vector<int> counts, displs;
 };

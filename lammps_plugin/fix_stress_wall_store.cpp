@@ -5,6 +5,7 @@
 #include "error.h"
 #include "force.h"
 #include "group.h"
+#include "lammps_compat.h"
 #include "memory.h"
 #include "update.h"
 
@@ -56,7 +57,7 @@ void FixStressWallStore::pre_reverse(int /*eflag*/, int /*vflag*/)
     fxy[i][0] = f[i][0];
     fxy[i][1] = f[i][1];
   }
-  if (force->newton) comm->reverse_comm_fix(this, 2);
+  if (force->newton) Compat::reverse_comm(comm, this, 2);
 
   const int *mask = atom->mask;
   double sum[4] = {0.0, 0.0, 0.0, 0.0};

@@ -8,6 +8,9 @@ set(TEST_ENV
   "MPIEXEC_EXTRA_FLAGS=${MPIEXEC_EXTRA_FLAGS}"
   "PROJECT_ROOT=${CMAKE_SOURCE_DIR}"
   "LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR}"
+  "LAMMPS_RELEASE=${LAMMPS_RELEASE}"
+  "PLUGIN_BUILD_DIR=${CMAKE_BINARY_DIR}"
+  "WITH_GRANULAR_HMT=$<BOOL:${WITH_GRANULAR_HMT}>"
   "PYTHONPATH=${CMAKE_SOURCE_DIR}"
   "PYTHONDONTWRITEBYTECODE=1"
   "OMPI_MCA_rmaps_base_oversubscribe=1"
@@ -22,7 +25,11 @@ file(GLOB PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test
 foreach(file ${PYTHON_TESTS})
   get_filename_component(name ${file} NAME_WE)
   add_test(NAME py_${name}
-           COMMAND ${PYTHON_FOR_TESTS} -m pytest -q -p no:cacheprovider ${file}
+           COMMAND ${PYTHON_FOR_TESTS} -m pytest -q -rs -p no:cacheprovider ${file}
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(py_${name} PROPERTIES ENVIRONMENT "${TEST_ENV}" TIMEOUT 1200)
 endforeach()
+if(NOT WITH_GRANULAR_HMT)
+  # every test of the file is skipped (tests/python/conftest.py): CTest lists it as skipped, not passed
+  set_tests_properties(py_test_pair_granular_hmt PROPERTIES SKIP_REGULAR_EXPRESSION "[0-9]+ skipped in")
+endif()

@@ -2,12 +2,14 @@
 # The plugin loads into the project's lmp and registers every style it provides.
 set -euo pipefail
 out=$(printf 'plugin load %s\nplugin list\n' "$DISLOCATION_PLUGIN" | "$LMP_BINARY" -log none -echo none)
-for style in "fix style plugin dislocation/lattice" "fix style plugin STRESS/WALL/STORE" \
-             "compute style plugin coord/mean" "compute style plugin dislocation/core" \
-             "compute style plugin stress/wall" \
-             "pair style plugin granular/hmt"; do
+styles=("fix style plugin dislocation/lattice" "fix style plugin STRESS/WALL/STORE"
+        "compute style plugin coord/mean" "compute style plugin dislocation/core"
+        "compute style plugin stress/wall")
+# WITH_GRANULAR_HMT=0: the pair is not built for this LAMMPS release yet (CMakeLists.txt)
+[ "${WITH_GRANULAR_HMT:-1}" = 1 ] && styles+=("pair style plugin granular/hmt")
+for style in "${styles[@]}"; do
   grep -qF "$style" <<<"$out" || { echo "FAIL: '$style' missing from plugin list"; echo "$out"; exit 1; }
 done
 n=$(grep -c 'style plugin' <<<"$out")
-[ "$n" -eq 6 ] || { echo "FAIL: expected 6 plugin styles, found $n"; echo "$out"; exit 1; }
-echo "plugin registers its 6 styles"
+[ "$n" -eq ${#styles[@]} ] || { echo "FAIL: expected ${#styles[@]} plugin styles, found $n"; echo "$out"; exit 1; }
+echo "plugin registers its ${#styles[@]} styles"

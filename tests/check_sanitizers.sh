@@ -3,8 +3,8 @@
 # runtimes preloaded into lmp only), runs the plugin's own test files clean: any ASan/UBSan report aborts lmp
 # and fails them.
 set -euo pipefail
-build="$PROJECT_ROOT/build-sanitize"
-cmake -S "$PROJECT_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DENABLE_SANITIZERS=on \
+build="$PLUGIN_BUILD_DIR/sanitize"    # one per plugin build, i.e. per LAMMPS release
+cmake -S "$PROJECT_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DENABLE_SANITIZERS=on -DLAMMPS_RELEASE="$LAMMPS_RELEASE" \
   -DLAMMPS_SOURCE_DIR="$LAMMPS_SOURCE_DIR" -DLAMMPS_BINARY="$LMP_BINARY" >"$build.configure.log" 2>&1 \
   || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" --target dislocationplugin -j 2 >"$build.build.log" 2>&1 || { cat "$build.build.log"; exit 1; }

@@ -78,6 +78,7 @@ def test_bad_deck_variable_is_rejected(tmp_path, name, value, message):
     assert not (tmp_path / "shear.csv").exists()
 
 
+@pytest.mark.granular_hmt
 def test_nu_one_half_is_accepted(tmp_path):
     """nu = 0.5 (incompressible) is in the range of the pair styles, and now of the deck."""
     proc = run_case(tmp_path, check=False, Nx=10, Ny=6, relax_steps=100, rate=1.0, strain=0.001, nu=0.5,
