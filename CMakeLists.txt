@@ -45,8 +45,8 @@ list(FIND _months "${CMAKE_MATCH_2}" _month)
 math(EXPR LAMMPS_VERSION_NUMBER "${CMAKE_MATCH_3} * 10000 + (${_month} + 1) * 100 + ${CMAKE_MATCH_1}")
 message(STATUS "LAMMPS version of ${LAMMPS_SOURCE_DIR}: ${LAMMPS_VERSION_NUMBER}")
 if(LAMMPS_VERSION_NUMBER GREATER 20211231 AND LAMMPS_VERSION_NUMBER LESS 20250204)
-  message(WARNING "LAMMPS ${LAMMPS_VERSION_NUMBER} is untested: the plugin is tested with 29 Sep 2021, "
-                  "4 Feb 2025 and 4 Jul 2026, and some interfaces changed between 2022 and 2025")
+  message(WARNING "LAMMPS ${LAMMPS_VERSION_NUMBER} is untested: the plugin is tested with 29 Sep 2021 and "
+                  "4 Jul 2026, and some of the interfaces in lammps_compat.h changed between 2022 and 2025")
 endif()
 # pair granular/hmt still uses the neighbour-request and pair interfaces of 29 Sep 2021; its port to the
 # later releases is pending (issue #12), so it is left out of the plugin built against them
@@ -62,7 +62,7 @@ if(NOT _sizes MATCHES "^(SMALLBIG|BIGBIG|SMALLSMALL)$")
   message(FATAL_ERROR "LAMMPS_SIZES must be smallbig, bigbig or smallsmall, not ${LAMMPS_SIZES}")
 endif()
 
-# C++17: the headers of LAMMPS 2023 and later need it ([[nodiscard]], std::string_view, ...)
+# C++17: LAMMPS 4 Jul 2026 requires it (its headers use [[nodiscard]], ...); 29 Sep 2021 builds with it too
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(MPI_CXX_SKIP_MPICXX TRUE)

@@ -24,8 +24,9 @@
    The position is unwrapped: each evaluation adds the minimum-image change of
    the wrapped position since the previous evaluation that found a core, so it
    is continuous as long as the core moves less than L/2 between evaluations.
-   That state lives in an internal fix STORE, so it survives a restart file
-   (when this compute is defined again with the same ID after read_restart).
+   That state lives in an internal global fix STORE (STORE/GLOBAL since 2022),
+   so it survives a restart file (when this compute is defined again with the
+   same ID after read_restart).
    With no defect in the band, x and width are NaN and the counts 0; the next
    core found continues the unwrapping from the last one.
 
