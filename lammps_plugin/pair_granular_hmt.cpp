@@ -7,7 +7,7 @@
    j to i, R* = r_i r_j / (r_i + r_j), m* = m_i m_j / (m_i + m_j), a = sqrt(R* xi):
 
      F_n   = kn a xi - eta v_n,              kn = 4/3 E/(2(1 - nu^2))
-     eta   = alpha(e) sqrt(m* kn a)          (LAMMPS 29Sep2021 "tsuji")
+     eta   = alpha(e) sqrt(m* kn a)          (stock "tsuji")
      F_t   = -kt a s - eta v_t,              kt = 8 E/(4(2 - nu)(1 + nu))
      |F_t| <= mu |F_n|, on sliding s is reset so that F_t = mu |F_n| F_t/|F_t|
 
@@ -22,8 +22,9 @@
    components of x, v, n, s and the x, y components of omega vanish
    identically; they are not computed, which changes no bit of the result),
    no rolling/twisting/cohesion, no rigid bodies or frozen atoms. The
-   arithmetic of every retained term is done in the stock order, so forces,
-   torques and history equal stock's bit for bit on the same neighbor list.
+   arithmetic of every retained term is done in the order of the stock
+   version compiled against (StockArithmetic below), so forces, torques and
+   history equal stock's bit for bit on the same neighbor list.
 ------------------------------------------------------------------------- */
 
 #include "pair_granular_hmt.h"
@@ -39,27 +40,101 @@
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
-#include "neigh_request.h"
 #include "neighbor.h"
 #include "update.h"
 
+#if PAIR_GRANULAR_HMT_ON_STOCK
+#include "GRANULAR/gran_sub_mod_normal.h"
+#include "GRANULAR/gran_sub_mod_tangential.h"
+#include "GRANULAR/granular_model.h"
+#else
+#include "neigh_request.h"
+#endif
+
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
 namespace {
 
-// fix IDs shared with stock pair granular (see the header comment)
-const char *const HISTORY_ID = "NEIGH_HISTORY_GRANULAR";
-const char *const DUMMY_ID = "NEIGH_HISTORY_GRANULAR_DUMMY";
-
 // threshold of the history frame update, relative to the Coulomb limit (stock's value)
 constexpr double FRAME_EPS = 1.0e-10;
 
-bool choose_avx2(LAMMPS_NS::Error *error);
+// Tsuji's damping coefficient alpha(e) (Tsuji et al. 1992 fit), summed as the stock version does
+double tsuji_alpha_2021(double e)
+{
+  using MathSpecial::cube;
+  using MathSpecial::powint;
+  using MathSpecial::square;
+  return 1.2728 - 4.2783 * e + 11.087 * square(e) - 22.348 * cube(e) + 27.467 * powint(e, 4) -
+      18.022 * powint(e, 5) + 4.8218 * powint(e, 6);
+}
+
+double tsuji_alpha_2023(double e)
+{
+  using MathSpecial::cube;
+  using MathSpecial::powint;
+  using MathSpecial::square;
+  double alpha = 1.2728 - 4.2783 * e + 11.087 * square(e);
+  alpha += -22.348 * cube(e) + 27.467 * powint(e, 4);
+  alpha += -18.022 * powint(e, 5) + 4.8218 * powint(e, 6);
+  return alpha;
+}
+
+// The terms whose operation order differs between the stock versions: LAMMPS 29Sep2021's pair granular
+// and the 2023 rewrite (GranularModel, gran_sub_mod_normal/damping/tangential). Same mathematics, other
+// roundings; each is that version's order.
+struct StockArithmetic2021 {
+  static double alpha(double e) { return tsuji_alpha_2021(e); }
+  // Hertz force kn a xi, as (kn xi) a
+  static inline double hertz(double kn, double a, double delta) { return kn * delta * a; }
+  // eta = alpha sqrt(m* kn a)
+  static inline double eta(double alpha, double meff, double kn, double a, double /*fne*/, double /*delta*/)
+  {
+    return alpha * sqrt(meff * (kn * a));
+  }
+  // Coulomb limit: s = -(mu F_n F_t/|F_t| + eta v_t)/k_t, F_t scaled onto the limit
+  static inline void slide(double fscrit, double fs, double kinv, double damp, double vtr1, double vtr2,
+                           double &fs1, double &fs2, double &h0, double &h1)
+  {
+    h0 = kinv * (fscrit * fs1 / fs + damp * vtr1);
+    h1 = kinv * (fscrit * fs2 / fs + damp * vtr2);
+    const double ratio = fscrit / fs;
+    fs1 *= ratio;
+    fs2 *= ratio;
+  }
+};
+
+struct StockArithmetic2023 {
+  static double alpha(double e) { return tsuji_alpha_2023(e); }
+  // Hertz force k a xi, as (k a) xi
+  static inline double hertz(double kn, double a, double delta) { return kn * a * delta; }
+  // eta = alpha sqrt(m* F_n / xi), zero for xi <= 0 (r rounded up to r_i + r_j)
+  static inline double eta(double alpha, double meff, double /*kn*/, double /*a*/, double fne, double delta)
+  {
+    const double q = meff * fne / ((delta > 0.0) ? delta : 1.0);
+    return alpha * sqrt((delta > 0.0) ? ((0.0 > q) ? 0.0 : q) : 0.0);
+  }
+  // Coulomb limit: F_t scaled onto the limit first, then s = -(F_t + eta v_t)/k_t
+  static inline void slide(double fscrit, double fs, double kinv, double damp, double vtr1, double vtr2,
+                           double &fs1, double &fs2, double &h0, double &h1)
+  {
+    const double ratio = fscrit / fs;
+    fs1 *= ratio;
+    fs2 *= ratio;
+    h0 = kinv * (fs1 + damp * vtr1);
+    h1 = kinv * (fs2 + damp * vtr2);
+  }
+};
+
+#if PAIR_GRANULAR_HMT_ON_STOCK
+using StockArithmetic = StockArithmetic2023;
+#else
+using StockArithmetic = StockArithmetic2021;
+#endif
 
 // read access to the per-atom fix data a restart file left in Modify (protected there)
 struct ModifyRestartInfo : public Modify {
@@ -69,75 +144,51 @@ struct ModifyRestartInfo : public Modify {
   static int *Modify::*used() { return &ModifyRestartInfo::used_restart_peratom; }
 };
 
+// the kernel the "kernel" keyword asks for: 1 AVX2, 0 generic; auto: AVX2 where the CPU has it
+int choose_kernel(const std::string &want, Error *error);
+
 }    // namespace
 
 constexpr int PairGranularHMT::SIZE_HISTORY;
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   pair_style granular/hmt [kernel auto|avx2|generic]
+------------------------------------------------------------------------- */
 
-PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
-    Pair(lmp), youngs(0.0), restitution(0.0), poisson(0.0), friction(0.0), kn(0.0), kt(0.0),
-    damp_coeff(0.0), dt(update->dt), kernel_avx2(false), maxrad(nullptr), fix_history(nullptr)
+void PairGranularHMT::settings(int narg, char **arg)
 {
-  single_enable = 0;
-  no_virial_fdotr_compute = 1;
-  centroidstressflag = CENTROID_NOTAVAIL;
-  finitecutflag = 1;
-
-  // placeholder for the history fix, replaced in init_style(): keeps that fix at
-  // the position of the pair_style command in the fix list (as stock does)
-  modify->add_fix(std::string(DUMMY_ID) + " all DUMMY");
-}
-
-/* ---------------------------------------------------------------------- */
-
-PairGranularHMT::~PairGranularHMT()
-{
-  const char *id = fix_history ? HISTORY_ID : DUMMY_ID;
-  if (modify->find_fix(id) >= 0) modify->delete_fix(id);
-
-  if (allocated) {
-    memory->destroy(setflag);
-    memory->destroy(cutsq);
-    delete[] maxrad;
+  std::string kernel = "auto";
+  for (int iarg = 0; iarg < narg; iarg += 2) {
+    if (strcmp(arg[iarg], "kernel") != 0)
+      error->all(FLERR, "Illegal pair_style granular/hmt argument '{}': the only keyword is "
+                 "'kernel auto|avx2|generic'", arg[iarg]);
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "Illegal pair_style granular/hmt kernel: missing value (auto, avx2 or generic)");
+    kernel = arg[iarg + 1];
   }
-}
-
-/* ---------------------------------------------------------------------- */
-
-void PairGranularHMT::allocate()
-{
-  allocated = 1;
-  const int n = atom->ntypes;
-  memory->create(setflag, n + 1, n + 1, "pair:setflag");
-  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
-  for (int i = 1; i <= n; i++)
-    for (int j = i; j <= n; j++) setflag[i][j] = 0;
-  maxrad = new double[n + 1];
-  for (int i = 0; i <= n; i++) maxrad[i] = 0.0;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void PairGranularHMT::settings(int narg, char ** /*arg*/)
-{
-  if (narg != 0) error->all(FLERR, "Illegal pair_style granular/hmt command: it takes no arguments");
+  kernel_avx2 = choose_kernel(kernel, error);
+#if PAIR_GRANULAR_HMT_ON_STOCK
+  PairGranular::settings(0, nullptr);    // no global cutoff: from the radii, as stock's default
+#endif
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff * * E e nu mu
+   pair_coeff * * E e nu mu: checked here, stored per version
 ------------------------------------------------------------------------- */
 
-void PairGranularHMT::coeff(int narg, char **arg)
+namespace {
+struct Material {
+  double E, e, nu, mu;
+};
+
+Material parse_material(int narg, char **arg, LAMMPS *lmp)
 {
+  Error *error = lmp->error;
   if (narg != 6)
     error->all(FLERR, "Illegal pair_coeff command for pair granular/hmt: expected 'pair_coeff * * E e nu mu' "
                "(one material for all types; the contact model is fixed: hertz/material, tangential "
                "mindlin NULL 1.0, damping tsuji)");
-
-  if (!allocated) allocate();
-
-  const int ntypes = atom->ntypes;
+  const int ntypes = lmp->atom->ntypes;
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, ntypes, jlo, jhi, error);
@@ -145,30 +196,31 @@ void PairGranularHMT::coeff(int narg, char **arg)
     error->all(FLERR, "Pair granular/hmt models one material for all atom types: use 'pair_coeff * * E e nu mu' "
                "(per-type coefficients need stock pair granular)");
 
-  const double e_young = utils::numeric(FLERR, arg[2], false, lmp);
-  const double e_rest = utils::numeric(FLERR, arg[3], false, lmp);
-  const double nu = utils::numeric(FLERR, arg[4], false, lmp);
-  const double mu = utils::numeric(FLERR, arg[5], false, lmp);
-  if (!(e_young > 0.0)) error->all(FLERR, "Pair granular/hmt: Young's modulus E must be > 0");
-  if (!(e_rest > 0.0 && e_rest <= 1.0))
+  Material m;
+  m.E = utils::numeric(FLERR, arg[2], false, lmp);
+  m.e = utils::numeric(FLERR, arg[3], false, lmp);
+  m.nu = utils::numeric(FLERR, arg[4], false, lmp);
+  m.mu = utils::numeric(FLERR, arg[5], false, lmp);
+  if (!(m.E > 0.0)) error->all(FLERR, "Pair granular/hmt: Young's modulus E must be > 0");
+  if (!(m.e > 0.0 && m.e <= 1.0))
     error->all(FLERR, "Pair granular/hmt: restitution coefficient e must be in (0, 1]");
-  if (!(nu > -1.0 && nu <= 0.5)) error->all(FLERR, "Pair granular/hmt: Poisson's ratio must be in (-1, 0.5]");
-  if (!(mu >= 0.0)) error->all(FLERR, "Pair granular/hmt: friction coefficient mu must be >= 0");
-
-  youngs = e_young;
-  restitution = e_rest;
-  poisson = nu;
-  friction = mu;
-
-  for (int i = 1; i <= ntypes; i++)
-    for (int j = i; j <= ntypes; j++) setflag[i][j] = 1;
+  if (!(m.nu > -1.0 && m.nu <= 0.5)) error->all(FLERR, "Pair granular/hmt: Poisson's ratio must be in (-1, 0.5]");
+  if (!(m.mu >= 0.0)) error->all(FLERR, "Pair granular/hmt: friction coefficient mu must be >= 0");
+  return m;
 }
 
+// stock's contact stiffnesses for one material (its expressions, so its values)
+double hertz_kn(double E, double nu)
+{
+  return 4.0 / 3.0 * (1.0 / ((1.0 - nu * nu) / E + (1.0 - nu * nu) / E));
+}
+}    // namespace
+
 /* ----------------------------------------------------------------------
-   checks, contact coefficients, neighbor request, history fix, cutoffs
+   checks common to both versions: what the specialisation does not model
 ------------------------------------------------------------------------- */
 
-void PairGranularHMT::init_style()
+void PairGranularHMT::check_scene()
 {
   if (domain->dimension != 2)
     error->all(FLERR, "Pair granular/hmt is planar: it requires dimension 2 (use stock pair granular in 3d)");
@@ -191,74 +243,43 @@ void PairGranularHMT::init_style()
       error->all(FLERR, "Pair granular/hmt does not support fix {}: use stock pair granular", ifix->style);
   }
 
-  // one material: the same coefficients for every pair, evaluated as stock pair
-  // granular does (same expressions, same order), so they are the same values
-  {
-    using MathSpecial::cube;
-    using MathSpecial::powint;
-    using MathSpecial::square;
-    const double E = youngs, nu = poisson, cor = restitution;
-    const double estar = 1.0 / ((1.0 - nu * nu) / E + (1.0 - nu * nu) / E);
-    kn = 4.0 / 3.0 * estar;
-    const double gi = 2.0 * (2.0 - nu) * (1.0 + nu) / E;
-    kt = 8.0 * (1.0 / (gi + gi));
-    damp_coeff = 1.2728 - 4.2783 * cor + 11.087 * square(cor) - 22.348 * cube(cor) +
-        27.467 * powint(cor, 4) - 18.022 * powint(cor, 5) + 4.8218 * powint(cor, 6);
-  }
-
-  // radius-sized half list; contacts flagged for the history fix
-  const int irequest = neighbor->request(this, instance_me);
-  neighbor->requests[irequest]->size = 1;
-  neighbor->requests[irequest]->history = 1;
-
-  dt = update->dt;
-
-  const bool avx2 = choose_avx2(error);
-  if (comm->me == 0 && (fix_history == nullptr || avx2 != kernel_avx2))
-    utils::logmesg(lmp, "Pair granular/hmt: {} contact kernel\n", avx2 ? "AVX2" : "baseline");
-  kernel_avx2 = avx2;
-
-  // on the first init, the history fix takes the place of the dummy
-  if (fix_history == nullptr) {
-    check_restart_history();
-    fix_history = (FixNeighHistory *) modify->replace_fix(
-        DUMMY_ID, std::string(HISTORY_ID) + " all NEIGH_HISTORY " + std::to_string(SIZE_HISTORY), 1);
-    fix_history->pair = this;
-  }
-  const int ifix = modify->find_fix(HISTORY_ID);
-  if (ifix < 0) error->all(FLERR, "Pair granular/hmt: could not find its fix {}", HISTORY_ID);
-  fix_history = (FixNeighHistory *) modify->fix[ifix];
-
-  // per-type largest radius, for the type-pair cutoffs (as stock)
-  const int ntypes = atom->ntypes;
-  auto onerad = new double[ntypes + 1];
-  for (int i = 0; i <= ntypes; i++) onerad[i] = 0.0;
-  const double *radius = atom->radius;
-  const int *type = atom->type;
-  for (int i = 0; i < atom->nlocal; i++) onerad[type[i]] = MAX(onerad[type[i]], radius[i]);
-  MPI_Allreduce(&onerad[1], &maxrad[1], ntypes, MPI_DOUBLE, MPI_MAX, world);
-  delete[] onerad;
+  if (comm->me == 0 && kernel_avx2 != kernel_logged)
+    utils::logmesg(lmp, "Pair granular/hmt: {} contact kernel\n", kernel_avx2 ? "AVX2" : "generic");
+  kernel_logged = kernel_avx2;
 }
 
 /* ----------------------------------------------------------------------
-   a restart file may carry contact history under this style's fix ID written
-   by stock pair granular with another model (another number of values per
-   contact): reading it would misplace every value, so refuse it
+   Before the history fix is created: the contact history a restart file
+   holds for a fix NEIGH_HISTORY whose ID matches id_pattern (stock's ID).
+   Returns that ID ("" if none). A history of another layout (stock with
+   another tangential model, rolling, twisting) would misplace every value
+   when read with 3 values per contact: refused.
 ------------------------------------------------------------------------- */
 
-void PairGranularHMT::check_restart_history()
+namespace {
+std::string restart_history(LAMMPS *lmp, const char *id_pattern, int size_history)
 {
+  Modify *modify = lmp->modify;
+  Atom *atom = lmp->atom;
   const int nstored = modify->nfix_restart_peratom;
-  if (nstored == 0 || atom->extra == nullptr) return;
+  if (nstored == 0 || atom->extra == nullptr) return "";
   char **ids = modify->*ModifyRestartInfo::ids();
   char **styles = modify->*ModifyRestartInfo::styles();
   const int *index = modify->*ModifyRestartInfo::index();
   const int *used = modify->*ModifyRestartInfo::used();
 
-  int nth = -1;
+  int nth = -1, found = 0;
+  std::string id;
   for (int k = 0; k < nstored; k++)
-    if (!used[k] && strcmp(ids[k], HISTORY_ID) == 0 && strcmp(styles[k], "NEIGH_HISTORY") == 0) nth = index[k];
-  if (nth < 0) return;
+    if (!used[k] && utils::strmatch(ids[k], id_pattern) && strcmp(styles[k], "NEIGH_HISTORY") == 0) {
+      nth = index[k];
+      id = ids[k];
+      found++;
+    }
+  if (found == 0) return "";
+  if (found > 1)
+    lmp->error->all(FLERR, "Pair granular/hmt: the restart file holds {} contact histories of pair granular "
+                    "styles; it can take over one", found);
 
   int bad = 0;
   for (int i = 0; i < atom->nlocal; i++) {
@@ -267,29 +288,17 @@ void PairGranularHMT::check_restart_history()
     for (int k = 0; k < nth; k++) m += static_cast<int>(extra[m]);
     const int length = static_cast<int>(extra[m]);
     const int npartner = static_cast<int>(extra[m + 1]);
-    if (length != 2 + npartner * (SIZE_HISTORY + 1)) bad = 1;
+    if (length != 2 + npartner * (size_history + 1)) bad = 1;
   }
   int anybad = 0;
-  MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
+  MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, lmp->world);
   if (anybad)
-    error->all(FLERR, "Pair granular/hmt: the restart file's contact history (fix {}) does not hold {} values "
-               "per contact: it was written by pair granular with another contact model", HISTORY_ID,
-               SIZE_HISTORY);
+    lmp->error->all(FLERR, "Pair granular/hmt: the restart file's contact history (fix {}) does not hold {} "
+                    "values per contact: it was written by pair granular with another contact model", id,
+                    size_history);
+  return id;
 }
-
-/* ---------------------------------------------------------------------- */
-
-double PairGranularHMT::init_one(int i, int j)
-{
-  if (setflag[i][j] == 0) error->all(FLERR, "Pair granular/hmt: pair_coeff * * E e nu mu is not set");
-
-  // cutoff = largest contact distance of the two types; types without atoms
-  // (yet) get the largest one of any types, so they do not shrink the bins
-  if (maxrad[i] > 0.0 && maxrad[j] > 0.0) return maxrad[i] + maxrad[j];
-  double cutmax = 0.0;
-  for (int k = 1; k <= atom->ntypes; k++) cutmax = MAX(cutmax, 2.0 * maxrad[k]);
-  return cutmax;
-}
+}    // namespace
 
 /* ----------------------------------------------------------------------
    the planar specialisation holds only if nothing moves out of the plane:
@@ -430,8 +439,8 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
     const double a = sqrt(delta * reff);
 
     // Hertz + Tsuji normal force
-    const double fne = kn * delta * a;
-    const double damp = dampc * sqrt(meff * (kn * a));
+    const double fne = StockArithmetic::hertz(kn, a, delta);
+    const double damp = StockArithmetic::eta(dampc, meff, kn, a, fne, delta);
     const double fntot = fne - damp * vnnr;
 
     // relative tangential velocity of the contact point (omega along z only)
@@ -482,7 +491,7 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
 // GCC or Clang, also for AVX2 (four per vector), chosen at run time. AVX2 here does not bring FMA
 // (and -ffp-contract=off forbids contraction anyway): the same correctly rounded operations.
 template <int HISTORY_UPDATE, int IDENTICAL>
-void contact_kernel_base(ContactBatch &b, const ContactLaw &law, const int n)
+void contact_kernel_generic(ContactBatch &b, const ContactLaw &law, const int n)
 {
   contact_kernel_body<HISTORY_UPDATE, IDENTICAL>(b, law, n);
 }
@@ -497,21 +506,17 @@ __attribute__((target("avx2"))) void contact_kernel_avx2(ContactBatch &b, const 
 
 #endif
 
-// kernel choice: AVX2 where the CPU has it, unless PAIR_GRANULAR_HMT_KERNEL=base (for checking
-// that both kernels give the same bits)
-bool choose_avx2(LAMMPS_NS::Error *error)
+int choose_kernel(const std::string &want, Error *error)
 {
-  const char *env = getenv("PAIR_GRANULAR_HMT_KERNEL");
-  const std::string want = env ? env : "";
-  if (!want.empty() && want != "base" && want != "avx2")
-    error->all(FLERR, "PAIR_GRANULAR_HMT_KERNEL must be base or avx2, not '{}'", want);
+  if (want != "auto" && want != "avx2" && want != "generic")
+    error->all(FLERR, "Illegal pair_style granular/hmt kernel value '{}': must be auto, avx2 or generic", want);
 #ifdef HMT_KERNEL_AVX2
   const bool has = __builtin_cpu_supports("avx2");
-  if (want == "avx2" && !has) error->all(FLERR, "PAIR_GRANULAR_HMT_KERNEL=avx2, but this CPU has no AVX2");
-  return has && want != "base";
+  if (want == "avx2" && !has) error->all(FLERR, "Pair granular/hmt: kernel avx2, but this CPU has no AVX2");
+  return has && want != "generic";
 #else
-  if (want == "avx2") error->all(FLERR, "PAIR_GRANULAR_HMT_KERNEL=avx2, but the plugin has no AVX2 kernel");
-  return false;
+  if (want == "avx2") error->all(FLERR, "Pair granular/hmt: kernel avx2, but the plugin has no AVX2 kernel");
+  return 0;
 #endif
 }
 
@@ -525,7 +530,7 @@ void contact_kernel(ContactBatch &b, const ContactLaw &law, const int n, const b
   }
 #endif
   (void) avx2;
-  contact_kernel_base<HISTORY_UPDATE, IDENTICAL>(b, law, n);
+  contact_kernel_generic<HISTORY_UPDATE, IDENTICAL>(b, law, n);
 }
 
 }    // namespace
@@ -547,7 +552,7 @@ template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void P
   law.kt = kt;
   law.damp_coeff = damp_coeff;
   law.mu = friction;
-  law.dt = dt;
+  law.dt = update->dt;
   // identical particles: the pair constants (stock's expressions, evaluated once)
   const double r0 = IDENTICAL ? radius[0] : 0.0, m0 = IDENTICAL ? rmass[0] : 0.0;
   law.radsum0 = r0 + r0;
@@ -645,13 +650,7 @@ template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void P
       if (fs > fscrit) {
         // Coulomb limit: the displacement is reset to give F_t on the limit
         if (h0 * h0 + h1 * h1 != 0.0) {
-          const double kinv = -1.0 / b.k_t[k];
-          const double damp = b.damp[k];
-          h0 = kinv * (fscrit * fs1 / fs + damp * b.vtr1[k]);
-          h1 = kinv * (fscrit * fs2 / fs + damp * b.vtr2[k]);
-          const double ratio = fscrit / fs;
-          fs1 *= ratio;
-          fs2 *= ratio;
+          StockArithmetic::slide(fscrit, fs, -1.0 / b.k_t[k], b.damp[k], b.vtr1[k], b.vtr2[k], fs1, fs2, h0, h1);
         } else {
           fs1 = fs2 = 0.0;
         }
@@ -685,31 +684,187 @@ template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void P
   }
 }
 
-/* ---------------------------------------------------------------------- */
+
+/* ======================================================================
+   The lifecycle, per LAMMPS version (see the header)
+====================================================================== */
+
+#if PAIR_GRANULAR_HMT_ON_STOCK
+
+/* ----------------------------------------------------------------------
+   2023 and later: stock PairGranular does the lifecycle. pair_coeff builds
+   stock's model from E e nu mu; restart files are stock's (the model and,
+   by the history fix, the contacts), single() is stock's.
+------------------------------------------------------------------------- */
+
+PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
+    PairGranular(lmp), kn(0.0), kt(0.0), damp_coeff(0.0), friction(0.0),
+    kernel_avx2(choose_kernel("auto", error)), kernel_logged(-1)
+{
+  // stock sets its global cutoff only in settings(), which read_restart does not call (its cutoff after a
+  // restart is then undefined, 0 in practice: no neighbors): "none", the radii decide, as after settings()
+  cutoff_global = -1.0;
+}
+
+void PairGranularHMT::coeff(int narg, char **arg)
+{
+  parse_material(narg, arg, lmp);    // the checks; stock's model keeps the values
+  std::vector<std::string> words = {arg[0], arg[1], "hertz/material", arg[2], arg[3], arg[4], "tangential",
+                                    "mindlin", "NULL", "1.0", arg[5], "damping", "tsuji"};
+  std::vector<char *> args;
+  for (auto &w : words) args.push_back(&w[0]);
+  PairGranular::coeff(static_cast<int>(args.size()), args.data());
+}
+
+void PairGranularHMT::init_style()
+{
+  check_scene();
+
+  // stock names its history fix NEIGH_HISTORY_GRANULAR<n>, n = the pair's instance number in this
+  // process, and a restart's history is read back by a fix of the same ID only. After read_restart and
+  // "pair_style granular/hmt" the pair is another instance than the one that wrote the file: take the
+  // file's ID.
+  if (fix_history == nullptr) {
+    const std::string id = restart_history(lmp, "^NEIGH_HISTORY_GRANULAR\\d+$", SIZE_HISTORY);
+    if (!id.empty()) {
+      delete[] id_history;
+      id_history = utils::strdup(id);
+    }
+  }
+  PairGranular::init_style();
+
+  // the coefficients of stock's model (pair_coeff * *: one model for all type pairs)
+  const auto model = models_list[types_indices[1][1]];
+  const auto normal = model->normal_model;
+  kn = hertz_kn(normal->get_emod(), normal->get_poiss());
+  kt = model->tangential_model->get_k();
+  friction = model->tangential_model->get_mu();
+  damp_coeff = StockArithmetic::alpha(normal->get_damp());
+}
+
+#else
+
+/* ----------------------------------------------------------------------
+   29 Sep 2021: the style's own lifecycle, the same state as stock's there
+   (history fix ID and layout), its own restart record (E, e, nu, mu)
+------------------------------------------------------------------------- */
+
+namespace {
+// fix IDs of stock pair granular 29Sep2021 (see the header comment)
+const char *const HISTORY_ID = "NEIGH_HISTORY_GRANULAR";
+const char *const DUMMY_ID = "NEIGH_HISTORY_GRANULAR_DUMMY";
+}    // namespace
+
+PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
+    Pair(lmp), kn(0.0), kt(0.0), damp_coeff(0.0), friction(0.0), kernel_avx2(choose_kernel("auto", error)),
+    kernel_logged(-1), youngs(0.0), restitution(0.0), poisson(0.0), maxrad(nullptr), fix_history(nullptr)
+{
+  single_enable = 0;
+  no_virial_fdotr_compute = 1;
+  centroidstressflag = CENTROID_NOTAVAIL;
+  finitecutflag = 1;
+
+  // placeholder for the history fix, replaced in init_style(): keeps that fix at
+  // the position of the pair_style command in the fix list (as stock does)
+  modify->add_fix(std::string(DUMMY_ID) + " all DUMMY");
+}
+
+PairGranularHMT::~PairGranularHMT()
+{
+  const char *id = fix_history ? HISTORY_ID : DUMMY_ID;
+  if (modify->find_fix(id) >= 0) modify->delete_fix(id);
+
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    delete[] maxrad;
+  }
+}
+
+void PairGranularHMT::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  maxrad = new double[n + 1];
+  for (int i = 0; i <= n; i++) maxrad[i] = 0.0;
+}
+
+void PairGranularHMT::coeff(int narg, char **arg)
+{
+  const Material m = parse_material(narg, arg, lmp);
+  if (!allocated) allocate();
+  youngs = m.E;
+  restitution = m.e;
+  poisson = m.nu;
+  friction = m.mu;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) setflag[i][j] = 1;
+}
+
+void PairGranularHMT::init_style()
+{
+  check_scene();
+
+  // one material: the same coefficients for every pair, evaluated as stock does
+  kn = hertz_kn(youngs, poisson);
+  const double gi = 2.0 * (2.0 - poisson) * (1.0 + poisson) / youngs;
+  kt = 8.0 * (1.0 / (gi + gi));
+  damp_coeff = StockArithmetic::alpha(restitution);
+
+  // radius-sized half list; contacts flagged for the history fix
+  const int irequest = neighbor->request(this, instance_me);
+  neighbor->requests[irequest]->size = 1;
+  neighbor->requests[irequest]->history = 1;
+
+  // on the first init, the history fix takes the place of the dummy
+  if (fix_history == nullptr) {
+    restart_history(lmp, "^NEIGH_HISTORY_GRANULAR$", SIZE_HISTORY);
+    fix_history = (FixNeighHistory *) modify->replace_fix(
+        DUMMY_ID, std::string(HISTORY_ID) + " all NEIGH_HISTORY " + std::to_string(SIZE_HISTORY), 1);
+    fix_history->pair = this;
+  }
+  const int ifix = modify->find_fix(HISTORY_ID);
+  if (ifix < 0) error->all(FLERR, "Pair granular/hmt: could not find its fix {}", HISTORY_ID);
+  fix_history = (FixNeighHistory *) modify->fix[ifix];
+
+  // per-type largest radius, for the type-pair cutoffs (as stock)
+  const int ntypes = atom->ntypes;
+  auto onerad = new double[ntypes + 1];
+  for (int i = 0; i <= ntypes; i++) onerad[i] = 0.0;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++) onerad[type[i]] = MAX(onerad[type[i]], radius[i]);
+  MPI_Allreduce(&onerad[1], &maxrad[1], ntypes, MPI_DOUBLE, MPI_MAX, world);
+  delete[] onerad;
+}
+
+double PairGranularHMT::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) error->all(FLERR, "Pair granular/hmt: pair_coeff * * E e nu mu is not set");
+
+  // cutoff = largest contact distance of the two types; types without atoms
+  // (yet) get the largest one of any types, so they do not shrink the bins
+  if (maxrad[i] > 0.0 && maxrad[j] > 0.0) return maxrad[i] + maxrad[j];
+  double cutmax = 0.0;
+  for (int k = 1; k <= atom->ntypes; k++) cutmax = MAX(cutmax, 2.0 * maxrad[k]);
+  return cutmax;
+}
 
 double PairGranularHMT::atom2cut(int i)
 {
   return 2.0 * atom->radius[i];
 }
 
-/* ---------------------------------------------------------------------- */
-
 double PairGranularHMT::radii2cut(double r1, double r2)
 {
   return r1 + r2;
 }
 
-/* ---------------------------------------------------------------------- */
-
-void PairGranularHMT::reset_dt()
-{
-  dt = update->dt;
-}
-
-/* ----------------------------------------------------------------------
-   restart: the material (the history is written by the fix)
-------------------------------------------------------------------------- */
-
+// restart: the material (the history is written by the fix)
 void PairGranularHMT::write_restart(FILE *fp)
 {
   const double material[4] = {youngs, restitution, poisson, friction};
@@ -730,9 +885,9 @@ void PairGranularHMT::read_restart(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) setflag[i][j] = 1;
 }
 
-/* ---------------------------------------------------------------------- */
-
 double PairGranularHMT::memory_usage()
 {
   return (double) (atom->ntypes + 1) * sizeof(double);
 }
+
+#endif

@@ -15,47 +15,69 @@ PairStyle(granular/hmt,PairGranularHMT);
 #ifndef LMP_PAIR_GRANULAR_HMT_H
 #define LMP_PAIR_GRANULAR_HMT_H
 
+// The one place where this style depends on the LAMMPS version. Since the 2023 rewrite of pair granular
+// (GranularModel and its sub-models) the style derives from stock PairGranular and reuses its lifecycle:
+// coefficients (the stock model is built from the style's pair_coeff), neighbor request, history fix,
+// cutoffs, restart, single(). Before it (29 Sep 2021) it derives from Pair with its own lifecycle,
+// written for that version. See the .cpp for the arithmetic that differs between the two.
+#if __has_include("GRANULAR/granular_model.h")
+#define PAIR_GRANULAR_HMT_ON_STOCK 1
+#include "GRANULAR/pair_granular.h"
+namespace LAMMPS_NS {
+using PairGranularHMTBase = PairGranular;
+}
+#else
+#define PAIR_GRANULAR_HMT_ON_STOCK 0
 #include "pair.h"
+namespace LAMMPS_NS {
+using PairGranularHMTBase = Pair;
+}
+#endif
 
 namespace LAMMPS_NS {
 
-class PairGranularHMT : public Pair {
+class PairGranularHMT : public PairGranularHMTBase {
  public:
   PairGranularHMT(class LAMMPS *);
-  ~PairGranularHMT() override;
   void compute(int, int) override;
   void settings(int, char **) override;
   void coeff(int, char **) override;
   void init_style() override;
-  double init_one(int, int) override;
   void setup() override;
+#if !PAIR_GRANULAR_HMT_ON_STOCK
+  ~PairGranularHMT() override;
+  double init_one(int, int) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
-  void reset_dt() override;
   double memory_usage() override;
   double atom2cut(int) override;
   double radii2cut(double, double) override;
+#endif
 
   // contact history layout: cumulative tangential displacement (x, y, z),
   // the same as stock pair granular with "tangential mindlin"
   static constexpr int SIZE_HISTORY = 3;
 
  protected:
-  // material parameters as given in pair_coeff
-  double youngs, restitution, poisson, friction;
-  // derived contact coefficients (same values as stock pair granular)
+  // derived contact coefficients (the values stock pair granular computes)
   double kn;          // 4/3 E*, E* = E / (2 (1 - nu^2)): F_n = kn sqrt(R* xi) xi
   double kt;          // 8 G*, G* = E / (4 (2 - nu)(1 + nu)): k_t = kt sqrt(R* xi)
   double damp_coeff;  // Tsuji's alpha(e): eta_n = alpha sqrt(m* kn sqrt(R* xi))
-  double dt;
-  bool kernel_avx2;   // contact kernel compiled for AVX2 (else the baseline one)
+  double friction;    // mu
+  int kernel_avx2;    // contact kernel: 1 the AVX2 one, 0 the generic one (pair_style keyword kernel)
+  int kernel_logged;  // the kernel last reported in the log, -1 none yet
 
+  void check_scene();
+  void take_over_restart_history(class FixNeighHistory *);
+  template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void eval();
+
+#if !PAIR_GRANULAR_HMT_ON_STOCK
+  // material parameters as given in pair_coeff (on the 2023+ versions: in stock's model)
+  double youngs, restitution, poisson;
   double *maxrad;     // per-type largest radius (for the cutoffs)
   class FixNeighHistory *fix_history;
-
   void allocate();
-  void check_restart_history();
-  template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void eval();
+#endif
 };
 
 }    // namespace LAMMPS_NS

@@ -34,8 +34,12 @@ DECK = dict(Nx=NX, Ny=NY, relax_steps=6000, rate=RATE, out_every=1000, snap_stra
 PAIR_LINES = {
     "granular": "pair_style granular\n"
                 "pair_coeff * * hertz/material ${E} ${e} ${nu} tangential mindlin NULL 1.0 ${mu} damping tsuji",
-    "granular/hmt": "pair_style granular/hmt\npair_coeff * * ${E} ${e} ${nu} ${mu}",
+    "granular/hmt": "pair_style granular/hmt{style_args}\npair_coeff * * ${E} ${e} ${nu} ${mu}",
 }
+
+
+def pair_lines(pair, style_args=""):
+    return PAIR_LINES[pair].replace("{style_args}", style_args)
 DUMP = "write_dump all custom {name} id x y vx vy omegaz fx fy tqz modify format float %.17g sort id"
 
 # Continue the deck's shear stage from a restart: same fix IDs as inputs/include/shear.lmp, so fix move
@@ -83,9 +87,9 @@ def read_atoms(path):
     return {c: data[:, k] for k, c in enumerate(cols)}
 
 
-def continue_run(restart, case, pair, workdir, nprocs=1, steps=2000, newton="", before=""):
+def continue_run(restart, case, pair, workdir, nprocs=1, steps=2000, newton="", before="", style_args=""):
     """Forces after setup (run 0), after 1 step and after 1 + steps steps, from one LAMMPS run."""
-    script = CONTINUE.format(restart=restart, pair=PAIR_LINES[pair], newton=newton, before=before,
+    script = CONTINUE.format(restart=restart, pair=pair_lines(pair, style_args), newton=newton, before=before,
                              steps=steps, dump0=DUMP.format(name="f0.dump"), dump1=DUMP.format(name="f1.dump"),
                              dump2=DUMP.format(name="f2.dump"))
     run_script(script, workdir, nprocs=nprocs, timeout=300,
@@ -146,24 +150,24 @@ VARIANTS = {
                          "set group grown diameter 1.003e-3\nset group grown mass 5.3e-7"),
     # newton off: pairs across the sub-domain boundary computed on both ranks
     "newton_off": dict(nprocs=2, newton="newton off on", before=""),
-    # the baseline (SSE2 / non-x86) contact kernel instead of the AVX2 one
-    "base_kernel": dict(nprocs=1, newton="", before="", env="base"),
+    # the generic (SSE2 / non-x86) contact kernel instead of the AVX2 one
+    "generic_kernel": dict(nprocs=1, newton="", before="", style_args=" kernel generic"),
 }
 
 
 @pytest.mark.parametrize("variant", list(VARIANTS))
-def test_other_code_paths_equal_stock(configs, variant, tmp_path, monkeypatch):
+def test_other_code_paths_equal_stock(configs, variant, tmp_path):
     v = dict(VARIANTS[variant])
-    if "env" in v:
-        monkeypatch.setenv("PAIR_GRANULAR_HMT_KERNEL", v.pop("env"))
+    hmt_args = v.pop("style_args", "")
     restart = configs / "glide" / "final.restart"
     stock, hmt = both(lambda: continue_run(restart, "glide", "granular", tmp_path / "stock", steps=500, **v),
-                      lambda: continue_run(restart, "glide", "granular/hmt", tmp_path / "hmt", steps=500, **v))
+                      lambda: continue_run(restart, "glide", "granular/hmt", tmp_path / "hmt", steps=500,
+                                           style_args=hmt_args, **v))
     for k in range(3):
         assert_same_state(stock[k], hmt[k], 1e-12, f"{variant} {k}")
-    if variant == "base_kernel":
+    if variant == "generic_kernel":
         log = (tmp_path / "hmt" / "log.lammps").read_text()
-        assert "Pair granular/hmt: baseline contact kernel" in log
+        assert "Pair granular/hmt: generic contact kernel" in log
 
 
 # Particles rattling in cages: a crystal at alpha = 1 with the bulk shrunk to 0.97 d and random
@@ -197,7 +201,7 @@ run 3000
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_contacts_that_open_and_close_equal_stock(nprocs, tmp_path):
     variables = dict(mu=0.5, **MATERIAL)
-    stock, hmt = both(*[lambda pair=pair: run_script(RATTLE.format(pair=PAIR_LINES[pair]),
+    stock, hmt = both(*[lambda pair=pair: run_script(RATTLE.format(pair=pair_lines(pair)),
                                                      tmp_path / pair.replace("/", "_"), nprocs=nprocs,
                                                      variables=variables, timeout=300)
                         for pair in ("granular", "granular/hmt")])
@@ -283,14 +287,14 @@ def test_restart_continues_like_unbroken_run(configs, tmp_path):
     def chain(pair):
         tag = pair.replace("/", "_")
         unbroken = tmp_path / f"{tag}_unbroken"
-        run_script(SPLIT_FIRST.format(restart=restart, pair=PAIR_LINES[pair], n1=n1,
+        run_script(SPLIT_FIRST.format(restart=restart, pair=pair_lines(pair), n1=n1,
                                       rest=f"run {n2}\n" + DUMP.format(name="end.dump")),
                    unbroken, nprocs=nprocs, variables=variables, timeout=300)
         first = tmp_path / f"{tag}_first"
-        run_script(SPLIT_FIRST.format(restart=restart, pair=PAIR_LINES[pair], n1=n1, rest=""), first,
+        run_script(SPLIT_FIRST.format(restart=restart, pair=pair_lines(pair), n1=n1, rest=""), first,
                    nprocs=nprocs, variables=variables, timeout=300)
         # stock: the pair style must be set again (its cutoff is not in the restart); granular/hmt: both ways
-        seconds = {"set": PAIR_LINES[pair]}
+        seconds = {"set": pair_lines(pair)}
         if pair == "granular/hmt":
             seconds["from_restart"] = ""
         for how, lines in seconds.items():
@@ -325,7 +329,7 @@ def test_restart_continues_like_unbroken_run(configs, tmp_path):
     # the history matters here: restarting from a data file (no contact history) changes the setup forces
     nohist = tmp_path / "hmt_no_history"
     run_script(SPLIT_SECOND.format(read=READ_DATA.format(data=tmp_path / "granular_hmt_first" / "mid.data"),
-                                   pair=PAIR_LINES["granular/hmt"], n2=1, dump0=DUMP.format(name="f0.dump"),
+                                   pair=pair_lines("granular/hmt"), n2=1, dump0=DUMP.format(name="f0.dump"),
                                    dump1=""), nohist, nprocs=1, variables=variables, timeout=300)
     lost = max_rel(stock_split[0], read_atoms(nohist / "f0.dump"), ("fx", "fy"))
     assert lost > 1e-2, lost    # observed 0.16
@@ -333,6 +337,7 @@ def test_restart_continues_like_unbroken_run(configs, tmp_path):
 
 # ---- what granular/hmt refuses -----------------------------------------------------------------------------
 
+# a small hexagonal crystal from stock commands only (the refusals do not need the plugin's fixes)
 LATTICE = """plugin load ${{plugin}}
 units si
 dimension 2
@@ -340,9 +345,12 @@ atom_style {atom_style}
 boundary p f p
 comm_modify vel {vel}
 newton on
-region box block 0.0 $(8*0.93e-3:%.17g) 0.0 $(sqrt(3.0)*7*0.93e-3/2.0:%.17g) -1e-3 1e-3
+lattice hex 0.93e-3
+region box block 0 8 0 6 -0.5 0.5
 create_box 3 box
-fix lattice all dislocation/lattice 8 6 0.93 1e-3 1000.0 types 1 2 3
+create_atoms 1 box
+set type 1 diameter 1.0e-3
+set type 1 density 1000.0
 """
 RUN = """fix nve all nve/sphere
 fix plane all enforce2d
@@ -353,7 +361,9 @@ REFUSED = {
     "per_type_coeff": ("pair_style granular/hmt\npair_coeff 1 1 1e6 0.6 0.45 0.1\n", "one material"),
     "stock_syntax": ("pair_style granular/hmt\npair_coeff * * hertz/material 1e6 0.6 0.45 tangential mindlin "
                      "NULL 1.0 0.1 damping tsuji\n", "expected 'pair_coeff * * E e nu mu'"),
-    "style_args": ("pair_style granular/hmt 0.002\n", "takes no arguments"),
+    "style_args": ("pair_style granular/hmt 0.002\n", "the only keyword is 'kernel auto|avx2|generic'"),
+    "kernel_value": ("pair_style granular/hmt kernel sse\n", "kernel value 'sse': must be auto, avx2 or generic"),
+    "kernel_missing": ("pair_style granular/hmt kernel\n", "kernel: missing value"),
     "bad_e": ("pair_style granular/hmt\npair_coeff * * 1e6 1.5 0.45 0.1\n", "restitution"),
     "no_ghost_velocity": (GOOD_PAIR + "comm_modify vel no\n", "comm_modify vel yes"),
     "hybrid": ("pair_style hybrid granular/hmt\npair_coeff * * granular/hmt 1e6 0.6 0.45 0.1\n", "pair hybrid"),
@@ -422,3 +432,151 @@ comm_modify vel yes
     out = run_script(read.format(restart=tmp_path / "mindlin" / "other.restart"), tmp_path / "ok",
                      timeout=120).stdout
     assert "fix style: NEIGH_HISTORY, fix ID: NEIGH_HISTORY_GRANULAR" in out
+
+
+# ---- the same checks on a crystal made by stock commands only ---------------------------------------------
+# These need nothing of the plugin but the pair style, so they also run where only granular/hmt is built
+# (a LAMMPS version the other styles are not ported to yet). A periodic hexagonal crystal, spacing 0.998 d,
+# shaken (random velocities) by stock pair granular for 2000 steps: contacts open, close and slide
+# (mu = 0.1); its restart (with stock's contact history) is continued by both pair styles.
+
+NATIVE_SETUP = """units si
+dimension 2
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+newton on
+lattice hex 0.998e-3
+region box block 0 16 0 9 -0.5 0.5
+create_box 2 box
+create_atoms 1 box
+set group all diameter 1.0e-3
+set group all density 2500
+velocity all create 1e15 4928459 dist gaussian
+"""
+NATIVE_MOTION = """timestep 8.9e-6
+neighbor 1.0e-4 bin
+neigh_modify delay 0 every 1 check yes
+fix nve all nve/sphere
+fix plane all enforce2d
+"""
+NATIVE_GENERATE = NATIVE_SETUP + PAIR_LINES["granular"] + "\n" + NATIVE_MOTION + """run 2000
+write_restart native.restart
+"""
+NATIVE_CONTINUE = """plugin load ${{plugin}}
+read_restart {restart}
+comm_modify vel yes
+{newton}
+{pair}
+{before}
+""" + NATIVE_MOTION + """run 0
+{dump0}
+run 1
+{dump1}
+run {steps}
+{dump2}
+"""
+NATIVE_VARIABLES = dict(mu=0.1, **MATERIAL)
+
+
+@pytest.fixture(scope="module")
+def native_restart(tmp_path_factory):
+    base = tmp_path_factory.mktemp("hmt_native")
+    run_script(NATIVE_GENERATE, base, variables=NATIVE_VARIABLES, timeout=300)
+    return base / "native.restart"
+
+
+def native_run(restart, pair, workdir, nprocs=1, steps=1000, newton="", before="", style_args=""):
+    script = NATIVE_CONTINUE.format(restart=restart, pair=pair_lines(pair, style_args), newton=newton,
+                                    before=before, steps=steps, dump0=DUMP.format(name="f0.dump"),
+                                    dump1=DUMP.format(name="f1.dump"), dump2=DUMP.format(name="f2.dump"))
+    run_script(script, workdir, nprocs=nprocs, timeout=300, variables=NATIVE_VARIABLES)
+    return [read_atoms(workdir / f"f{k}.dump") for k in range(3)]
+
+
+NATIVE_VARIANTS = {
+    "np1": dict(nprocs=1),
+    "np2": dict(nprocs=2),
+    "generic_kernel_np2": dict(nprocs=2, style_args=" kernel generic"),
+    "avx2_kernel": dict(nprocs=1, style_args=" kernel avx2"),
+    "newton_off_np2": dict(nprocs=2, newton="newton off on"),
+    # unequal radii and masses (the general R*, m* path): every 7th particle 0.4 % larger, heavier
+    "polydisperse": dict(nprocs=1, before="group grown id 1:288:7\nset group grown diameter 1.004e-3\n"
+                         "set group grown mass 1.4e-6"),
+}
+
+
+@pytest.mark.parametrize("variant", list(NATIVE_VARIANTS))
+def test_native_crystal_equals_stock(native_restart, variant, tmp_path):
+    v = dict(NATIVE_VARIANTS[variant])
+    if "avx2" in v.get("style_args", "") and "avx2" not in open("/proc/cpuinfo").read():
+        pytest.skip("this CPU has no AVX2")
+    hmt_args = v.pop("style_args", "")
+    stock, hmt = both(lambda: native_run(native_restart, "granular", tmp_path / "stock", **v),
+                      lambda: native_run(native_restart, "granular/hmt", tmp_path / "hmt", style_args=hmt_args,
+                                         **v))
+    for k, what in enumerate(("setup", "1 step", "1001 steps")):
+        assert_same_state(stock[k], hmt[k], 1e-12, f"native {variant} {what}")
+    # observed: the same bits (the arithmetic is stock's, in the order of the version compiled against)
+    for k in range(3):
+        for col in stock[k]:
+            assert np.array_equal(stock[k][col], hmt[k][col]), (variant, k, col)
+    assert np.max(np.hypot(stock[0]["fx"], stock[0]["fy"])) > 0.0
+    assert np.max(np.abs(stock[2]["x"] - stock[0]["x"])) > 1e-6 * D
+    log = (tmp_path / "hmt" / "log.lammps").read_text()
+    assert "fix style: NEIGH_HISTORY, fix ID: NEIGH_HISTORY_GRANULAR" in log    # stock's history taken over
+    kernel = {" kernel generic": "generic", " kernel avx2": "AVX2"}.get(hmt_args)
+    if kernel:
+        assert f"Pair granular/hmt: {kernel} contact kernel" in log
+
+
+NATIVE_SPLIT_FIRST = """plugin load ${{plugin}}
+read_restart {restart}
+comm_modify vel yes
+{pair}
+""" + NATIVE_MOTION + """run 500
+write_restart mid.restart
+"""
+NATIVE_SPLIT_SECOND = """plugin load ${{plugin}}
+read_restart {restart}
+comm_modify vel yes
+{pair}
+""" + NATIVE_MOTION + """run 0
+{dump0}
+run 500
+{dump1}
+"""
+
+
+def test_native_restart_round_trip(native_restart, tmp_path):
+    """write_restart / read_restart in a new process (2 ranks): the resumed granular/hmt run, with the
+    pair style from the restart file or set again, is stock's resumed run."""
+    final = {}
+
+    def chain(pair):
+        tag = pair.replace("/", "_")
+        first = tmp_path / f"{tag}_first"
+        run_script(NATIVE_SPLIT_FIRST.format(restart=native_restart, pair=pair_lines(pair)), first, nprocs=2,
+                   variables=NATIVE_VARIABLES, timeout=300)
+        # stock: its pair style set again (its cutoff is not restored from a restart); granular/hmt both ways
+        hows = {"set": pair_lines(pair)}
+        if pair == "granular/hmt":
+            hows["from_restart"] = ""
+        for how, lines in hows.items():
+            second = tmp_path / f"{tag}_second_{how}"
+            run_script(NATIVE_SPLIT_SECOND.format(restart=first / "mid.restart", pair=lines,
+                                                  dump0=DUMP.format(name="f0.dump"),
+                                                  dump1=DUMP.format(name="f1.dump")),
+                       second, nprocs=2, variables=NATIVE_VARIABLES, timeout=300)
+            log = (second / "log.lammps").read_text()
+            assert "fix style: NEIGH_HISTORY, fix ID: NEIGH_HISTORY_GRANULAR" in log    # history read back
+            final[(pair, how)] = [read_atoms(second / f"f{k}.dump") for k in range(2)]
+
+    both(lambda: chain("granular"), lambda: chain("granular/hmt"))
+    stock = final[("granular", "set")]
+    for how in ("set", "from_restart"):
+        hmt = final[("granular/hmt", how)]
+        for k, what in enumerate(("setup", "500 steps")):
+            assert_same_state(stock[k], hmt[k], 1e-12, f"native resume {how} {what}")
+            for col in stock[k]:
+                assert np.array_equal(stock[k][col], hmt[k][col]), (how, k, col)
