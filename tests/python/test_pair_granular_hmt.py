@@ -342,7 +342,7 @@ LATTICE = """plugin load ${{plugin}}
 units si
 dimension 2
 atom_style {atom_style}
-boundary p f p
+boundary p p p
 comm_modify vel {vel}
 newton on
 lattice hex 0.93e-3
