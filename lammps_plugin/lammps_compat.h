@@ -24,6 +24,15 @@
 #include "fix_store_global.h"
 #endif
 
+// pair granular/hmt follows stock pair granular's design: since its 2023 rewrite (GranularModel and
+// sub-models, src/GRANULAR/granular_model.h) the style derives from stock PairGranular, before it from
+// Pair. A feature test, not a date: the file decides.
+#if __has_include("GRANULAR/granular_model.h")
+#define DISLOCATION_STOCK_GRANULAR_MODEL 1
+#else
+#define DISLOCATION_STOCK_GRANULAR_MODEL 0
+#endif
+
 namespace LAMMPS_NS {
 namespace Compat {
 

@@ -43,17 +43,10 @@
 #include "neighbor.h"
 #include "update.h"
 
-#if PAIR_GRANULAR_HMT_ON_STOCK
-#include "GRANULAR/gran_sub_mod_normal.h"
-#include "GRANULAR/gran_sub_mod_tangential.h"
-#include "GRANULAR/granular_model.h"
-#else
-#include "neigh_request.h"
-#endif
-
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -130,11 +123,9 @@ struct StockArithmetic2023 {
   }
 };
 
-#if PAIR_GRANULAR_HMT_ON_STOCK
-using StockArithmetic = StockArithmetic2023;
-#else
-using StockArithmetic = StockArithmetic2021;
-#endif
+// the order of the version compiled against (lammps_compat.h)
+using StockArithmetic = std::conditional<DISLOCATION_STOCK_GRANULAR_MODEL, StockArithmetic2023,
+                                         StockArithmetic2021>::type;
 
 // read access to the per-atom fix data a restart file left in Modify (protected there)
 struct ModifyRestartInfo : public Modify {
@@ -152,10 +143,11 @@ int choose_kernel(const std::string &want, Error *error);
 constexpr int PairGranularHMT::SIZE_HISTORY;
 
 /* ----------------------------------------------------------------------
-   pair_style granular/hmt [kernel auto|avx2|generic]
+   pair_style granular/hmt [kernel auto|avx2|generic]: the kernel to use
 ------------------------------------------------------------------------- */
 
-void PairGranularHMT::settings(int narg, char **arg)
+namespace {
+int parse_style_args(int narg, char **arg, Error *error)
 {
   std::string kernel = "auto";
   for (int iarg = 0; iarg < narg; iarg += 2) {
@@ -166,11 +158,9 @@ void PairGranularHMT::settings(int narg, char **arg)
       error->all(FLERR, "Illegal pair_style granular/hmt kernel: missing value (auto, avx2 or generic)");
     kernel = arg[iarg + 1];
   }
-  kernel_avx2 = choose_kernel(kernel, error);
-#if PAIR_GRANULAR_HMT_ON_STOCK
-  PairGranular::settings(0, nullptr);    // no global cutoff: from the radii, as stock's default
-#endif
+  return choose_kernel(kernel, error);
 }
+}    // namespace
 
 /* ----------------------------------------------------------------------
    pair_coeff * * E e nu mu: checked here, stored per version
@@ -689,7 +679,11 @@ template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void P
    The lifecycle, per LAMMPS version (see the header)
 ====================================================================== */
 
-#if PAIR_GRANULAR_HMT_ON_STOCK
+#if DISLOCATION_STOCK_GRANULAR_MODEL
+
+#include "GRANULAR/gran_sub_mod_normal.h"
+#include "GRANULAR/gran_sub_mod_tangential.h"
+#include "GRANULAR/granular_model.h"
 
 /* ----------------------------------------------------------------------
    2023 and later: stock PairGranular does the lifecycle. pair_coeff builds
@@ -704,6 +698,12 @@ PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
   // stock sets its global cutoff only in settings(), which read_restart does not call (its cutoff after a
   // restart is then undefined, 0 in practice: no neighbors): "none", the radii decide, as after settings()
   cutoff_global = -1.0;
+}
+
+void PairGranularHMT::settings(int narg, char **arg)
+{
+  kernel_avx2 = parse_style_args(narg, arg, error);
+  PairGranular::settings(0, nullptr);    // no global cutoff: from the radii, as stock's default
 }
 
 void PairGranularHMT::coeff(int narg, char **arg)
@@ -743,6 +743,8 @@ void PairGranularHMT::init_style()
 }
 
 #else
+
+#include "neigh_request.h"
 
 /* ----------------------------------------------------------------------
    29 Sep 2021: the style's own lifecycle, the same state as stock's there
@@ -791,6 +793,11 @@ void PairGranularHMT::allocate()
     for (int j = i; j <= n; j++) setflag[i][j] = 0;
   maxrad = new double[n + 1];
   for (int i = 0; i <= n; i++) maxrad[i] = 0.0;
+}
+
+void PairGranularHMT::settings(int narg, char **arg)
+{
+  kernel_avx2 = parse_style_args(narg, arg, error);
 }
 
 void PairGranularHMT::coeff(int narg, char **arg)

@@ -15,19 +15,17 @@ PairStyle(granular/hmt,PairGranularHMT);
 #ifndef LMP_PAIR_GRANULAR_HMT_H
 #define LMP_PAIR_GRANULAR_HMT_H
 
-// The one place where this style depends on the LAMMPS version. Since the 2023 rewrite of pair granular
-// (GranularModel and its sub-models) the style derives from stock PairGranular and reuses its lifecycle:
-// coefficients (the stock model is built from the style's pair_coeff), neighbor request, history fix,
-// cutoffs, restart, single(). Before it (29 Sep 2021) it derives from Pair with its own lifecycle,
-// written for that version. See the .cpp for the arithmetic that differs between the two.
-#if __has_include("GRANULAR/granular_model.h")
-#define PAIR_GRANULAR_HMT_ON_STOCK 1
+// The version switch (lammps_compat.h): since the 2023 rewrite of pair granular the style derives from
+// stock PairGranular and reuses its lifecycle (coefficients: the stock model is built from the style's
+// pair_coeff; neighbor request, history fix, cutoffs, restart, single()). On 29 Sep 2021 it derives from
+// Pair with its own lifecycle, written for that version. The .cpp holds the arithmetic that differs.
+#include "lammps_compat.h"
+#if DISLOCATION_STOCK_GRANULAR_MODEL
 #include "GRANULAR/pair_granular.h"
 namespace LAMMPS_NS {
 using PairGranularHMTBase = PairGranular;
 }
 #else
-#define PAIR_GRANULAR_HMT_ON_STOCK 0
 #include "pair.h"
 namespace LAMMPS_NS {
 using PairGranularHMTBase = Pair;
@@ -44,7 +42,7 @@ class PairGranularHMT : public PairGranularHMTBase {
   void coeff(int, char **) override;
   void init_style() override;
   void setup() override;
-#if !PAIR_GRANULAR_HMT_ON_STOCK
+#if !DISLOCATION_STOCK_GRANULAR_MODEL
   ~PairGranularHMT() override;
   double init_one(int, int) override;
   void write_restart(FILE *) override;
@@ -68,10 +66,9 @@ class PairGranularHMT : public PairGranularHMTBase {
   int kernel_logged;  // the kernel last reported in the log, -1 none yet
 
   void check_scene();
-  void take_over_restart_history(class FixNeighHistory *);
   template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void eval();
 
-#if !PAIR_GRANULAR_HMT_ON_STOCK
+#if !DISLOCATION_STOCK_GRANULAR_MODEL
   // material parameters as given in pair_coeff (on the 2023+ versions: in stock's model)
   double youngs, restitution, poisson;
   double *maxrad;     // per-type largest radius (for the cutoffs)
