@@ -11,8 +11,11 @@ Ny = 12: 366 particles, 6000 relaxation steps, shear rate 0.1/s):
 Each check reads such a restart (with its contact history: granular/hmt keeps its history under stock's
 fix ID with stock's layout, so it takes stock's history over), sets the pair style and continues the shear
 protocol. Forces and torques are compared per atom relative to the largest magnitude, positions relative
-to d. Asserted: the issue's 1e-12; observed when written (GCC 12, x86-64, AVX2 and baseline kernels):
+to d. Asserted: the issue's 1e-12; observed when written (GCC 12, x86-64, AVX2 and generic kernels):
 every comparison bitwise identical, on 1 and 2 ranks, after 2000 steps and across write/read_restart.
+The "native" checks at the end build their crystal with stock commands only, so they run with a plugin
+that holds nothing but this pair; every check runs against the lmp and plugin the test tree is configured
+with (29 Sep 2021 or 4 Jul 2026: the style reproduces the arithmetic of the version it is compiled for).
 """
 import math
 from concurrent.futures import ThreadPoolExecutor
