@@ -109,6 +109,9 @@ def deck_parameters(path):
         elif m := re.match(r"^pair_coeff\s+\*\s+\*\s+hertz/material\s+(\S+)\s+(\S+)\s+(\S+)\s+tangential\s+mindlin\s+"
                            r"\S+\s+\S+\s+(\S+)\s+damping\s+(\S+)", ln):
             p.update(E=float(m[1]), e_pair=float(m[2]), nu=float(m[3]), mu=float(m[4]), damping_model=m[5])
+        elif m := re.match(r"^pair_coeff\s+\*\s+\*" + r"\s+([-+0-9.eE]+)" * 4 + r"$", ln):
+            # pair granular/hmt: E e nu mu (its damping is Tsuji's)
+            p.update(E=float(m[1]), e_pair=float(m[2]), nu=float(m[3]), mu=float(m[4]), damping_model="tsuji")
         elif (m := re.match(r"^variable\s+e_pair\s+equal\s+(\S+)$", ln)) and "e" not in p:
             p["e"] = float(m[1])   # first assignment: e_pair = e, before any restitution solve
         elif m := re.match(r"^variable\s+damping_restitution\s+equal\s+([01])$", ln):

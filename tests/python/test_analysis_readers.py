@@ -109,3 +109,16 @@ def test_no_core():
     f = lattice_frame(defect_cols=())
     f["columns"]["c_coord"][(f["columns"]["type"] == 1) & (f["columns"]["y"] == 2.0)] = 5  # far from the interface
     assert find_core(f) is None
+
+
+def test_deck_parameters_read_both_pair_styles(tmp_path):
+    """The material parameters come back from the echoed pair_coeff line of stock pair granular and of
+    pair granular/hmt (the paper preset's pair; its E, nu and mu were missing from summary.json)."""
+    from analysis.lammps_log import deck_parameters
+    stock = "pair_coeff * * hertz/material 1.0e6 0.6 0.45 tangential mindlin NULL 1.0 0.116667 damping tsuji"
+    for line in (stock, "pair_coeff * * 1.0e6 0.6 0.45 0.116667"):
+        log = tmp_path / "log.lammps"
+        log.write_text("pair_coeff * * ${E} ${e_pair} ${nu} ${mu}\n" + line + "\ntimestep 8.9e-6\n")
+        p = deck_parameters(log)
+        assert (p["E"], p["e_pair"], p["nu"], p["mu"], p["damping_model"]) == (1.0e6, 0.6, 0.45, 0.116667, "tsuji")
+        assert p["dt"] == 8.9e-6
