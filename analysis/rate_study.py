@@ -17,6 +17,7 @@ import csv
 import sys
 from pathlib import Path
 
+from .glide import peierls_strain
 from .series import read_series, wall_mean
 from .sweep.cases import read_done
 from .sweep.presets import DECK_FAST, fmt_num
@@ -32,7 +33,7 @@ PAPER_RATE = 1e-3
 # gamma* ~ 5e-4, 1.2e-3, 4.6e-3 at mu = 0, 1e-3, 0.01)
 STRAIN_CAP = {0.0: 3e-3, 1e-3: 6e-3, 0.01: 0.02}
 JUMP_STRAIN_CAP = 1.5e-3                      # the jump-start cases shear to a fixed strain (no stop rule)
-PEIERLS = 1.0 / (150 * 3 ** 0.5 / 2 * 61)     # Peierls period of strain at Nx = 150, Ny = 60
+PEIERLS = peierls_strain(150, 60)             # the study is at the paper size
 RULE = dict(shear_stop="yield", yield_drop="0.002", yield_floor="1e-7", yield_after=f"{0.5 * PEIERLS:.6g}",
             post_yield="5e-4", snap_strain="1")
 

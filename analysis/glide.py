@@ -1,0 +1,71 @@
+"""The dislocation's glide, from the core tracked during the shear (series column core_x, compute
+dislocation/core: x unwrapped across the periodic box).
+
+The paper's Fig. 1a states v_d = N_x v_w: each time the wall moves by b / N_x (b = alpha d, the lattice
+spacing) the core glides one site b. In strain that wall displacement is one Peierls period
+gamma_P = b / (N_x H) = 1 / (N_x (sqrt 3 / 2)(N_y + 1)) (inputs/include/peierls.lmp), so
+
+    v_d / (N_x v_w) = (d core_x / d gamma) * gamma_P / b.
+
+glide_measures fits that ratio over the glide (the samples after the first drop), and describes how steady
+the glide is: the ratio over consecutive windows of a few Peierls periods (its spread), and the core's
+displacement over each single Peierls period (stick: less than half a site; multi-site hops: more than one
+and a half).
+"""
+import math
+
+import numpy as np
+
+WINDOW_PERIODS = 10        # window of the spread, in Peierls periods
+MIN_PERIODS = 4            # fewer Peierls periods of glide than this: no measure
+
+
+def peierls_strain(Nx, Ny):
+    """The Peierls period of strain (inputs/include/peierls.lmp)."""
+    return 1.0 / (Nx * math.sqrt(3.0) / 2.0 * (Ny + 1))
+
+
+def glide_measures(gamma, core_x, start, Nx, Ny, b, window_periods=WINDOW_PERIODS):
+    """v_d / (N_x v_w) and the steadiness of the glide from sample `start` (the first drop) to the end.
+
+    gamma, core_x: the series (core_x in the same length unit as b; NaN where no core was found).
+    Returns (dict, None) or (None, reason). The dict: ratio (least-squares slope, sign dropped: the core
+    may glide either way), direction (+1/-1), periods (Peierls periods of glide), window_ratio_{mean,std,
+    min,max} (over consecutive windows of window_periods periods), sites_per_period_{mean,std} and
+    stick_fraction / multi_hop_fraction (single periods with |displacement| < 0.5 b / > 1.5 b),
+    nan_fraction (samples without a core in the glide)."""
+    g = np.asarray(gamma, float)[start:]
+    x = np.asarray(core_x, float)[start:]
+    ok = np.isfinite(x) & np.isfinite(g)
+    if b <= 0 or Nx <= 0 or Ny < 0:
+        raise ValueError(f"need b > 0, Nx > 0, Ny >= 0 (got b = {b}, Nx = {Nx}, Ny = {Ny})")
+    if not ok.any():
+        return None, "no core position in the glide (core_x missing or NaN)"
+    gp = peierls_strain(Nx, Ny)
+    g_ok, x_ok = g[ok], x[ok]
+    periods = (g_ok[-1] - g_ok[0]) / gp
+    if periods < MIN_PERIODS:
+        return None, f"glide spans {periods:.2g} Peierls periods (< {MIN_PERIODS})"
+    to_ratio = gp / b
+    slope = np.polyfit(g_ok, x_ok, 1)[0]
+    direction = 1.0 if slope >= 0 else -1.0
+    out = dict(ratio=abs(slope) * to_ratio, direction=int(direction), periods=float(periods),
+               nan_fraction=float(1.0 - ok.mean()))
+    # the ratio over consecutive windows
+    edges = g_ok[0] + gp * window_periods * np.arange(int(periods // window_periods) + 1)
+    ratios = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        w = (g_ok >= lo) & (g_ok <= hi)
+        if w.sum() >= 3:
+            ratios.append(direction * np.polyfit(g_ok[w], x_ok[w], 1)[0] * to_ratio)
+    if ratios:
+        r = np.array(ratios)
+        out.update(window_ratio_mean=float(r.mean()), window_ratio_std=float(r.std()),
+                   window_ratio_min=float(r.min()), window_ratio_max=float(r.max()), windows=len(r))
+    # the core's displacement over each Peierls period (core_x interpolated at whole periods)
+    grid = g_ok[0] + gp * np.arange(int(periods) + 1)
+    sites = direction * np.diff(np.interp(grid, g_ok, x_ok)) / b
+    out.update(sites_per_period_mean=float(sites.mean()), sites_per_period_std=float(sites.std()),
+               stick_fraction=float(np.mean(np.abs(sites) < 0.5)),
+               multi_hop_fraction=float(np.mean(np.abs(sites) > 1.5)))
+    return out, None

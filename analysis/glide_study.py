@@ -1,0 +1,107 @@
+"""v_d / (N_x v_w) for the glide cases of one or more sweep directories (issue #14, docs/reproduction.md).
+
+    /usr/bin/python3 -m analysis.glide_study runs/paper [more dirs] [--csv docs/images/reproduction/glide_speed.csv]
+
+Every finished case classified glide (summary.json's sweep block) whose shear.csv has the core_x column is
+measured by analysis.glide.glide_measures from its first drop to the end of the shear. Prints a markdown
+table (alpha down, mu across: the ratio and, in brackets, its spread over windows of a few Peierls periods)
+and the cases left out with the reason; --csv writes one row per measured case.
+"""
+import argparse
+import csv
+import io
+import sys
+from pathlib import Path
+
+from .files import write_text_atomic
+from .glide import WINDOW_PERIODS, glide_measures
+from .series import read_series
+from .sweep.cases import case_dirs, is_finished
+from .sweep.results import ensure_summary
+
+COLUMNS = ("case", "alpha", "mu", "Nx", "Ny", "rate", "gamma_star", "periods", "ratio", "window_ratio_std",
+           "window_ratio_min", "window_ratio_max", "sites_per_period_mean", "sites_per_period_std",
+           "stick_fraction", "multi_hop_fraction", "nan_fraction")
+
+
+def measure_case(case_dir):
+    """(row dict, None) for a measured glide case, (None, reason) otherwise."""
+    s = ensure_summary(case_dir)
+    if s["sweep"]["class"] != "glide":
+        return None, f"class {s['sweep']['class']}"
+    p, y = s["parameters"], s["results"]["yield"]
+    if y is None:
+        return None, "no first drop"
+    variables = (s["sweep"].get("case") or {}).get("variables", {})
+    series = read_series(Path(case_dir) / "shear.csv")
+    m, why = glide_measures(series["gamma"], series["core_x"], y["index"], p["Nx"], p["Ny"], p["alpha"] * p["d"])
+    if m is None:
+        return None, why
+    row = dict(case=Path(case_dir).name, alpha=p["alpha"], mu=float(p.get("mu", variables.get("mu"))),
+               Nx=p["Nx"], Ny=p["Ny"], rate=p.get("rate"), gamma_star=y["gamma"])
+    row.update({k: m.get(k) for k in COLUMNS if k in m})
+    return row, None
+
+
+def study(dirs):
+    rows, skipped = [], []
+    for d in dirs:
+        for cdir in case_dirs(d):
+            if not is_finished(cdir):
+                continue
+            row, why = measure_case(cdir)
+            if row is None:
+                skipped.append((cdir.name, why))
+            else:
+                rows.append(row)
+    rows.sort(key=lambda r: (r["alpha"], r["mu"], r["case"]))
+    return rows, skipped
+
+
+def markdown(rows):
+    alphas = sorted({r["alpha"] for r in rows})
+    mus = sorted({r["mu"] for r in rows})
+    cell = {(r["alpha"], r["mu"]): r for r in rows}
+    lines = ["| α \\ μ | " + " | ".join(f"{m:g}" for m in mus) + " |", "|---" * (len(mus) + 1) + "|"]
+    for a in alphas:
+        vals = []
+        for m in mus:
+            r = cell.get((a, m))
+            vals.append("" if r is None else f"{r['ratio']:.3f} ({r.get('window_ratio_std') or 0:.2f})")
+        lines.append(f"| {a:g} | " + " | ".join(vals) + " |")
+    return "\n".join(lines)
+
+
+def write_csv(rows, path):
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=COLUMNS, extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ("" if r.get(k) is None else r[k]) for k in COLUMNS})
+    write_text_atomic(buf.getvalue(), path)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python3 -m analysis.glide_study", description=__doc__.split("\n\n")[0])
+    ap.add_argument("dirs", nargs="+", type=Path, help="sweep directories")
+    ap.add_argument("--csv", type=Path, help="write one row per measured case here")
+    args = ap.parse_args(argv)
+    for d in args.dirs:
+        if not d.is_dir():
+            ap.error(f"{d} is not a directory")
+    rows, skipped = study(args.dirs)
+    if not rows:
+        print("glide_study: no glide case with a tracked core (core_x) found", file=sys.stderr)
+        return 1
+    print(f"v_d / (N_x v_w) over the glide; in brackets its spread (std) over windows of {WINDOW_PERIODS} "
+          "Peierls periods\n")
+    print(markdown(rows))
+    for name, why in skipped:
+        print(f"glide_study: {name} left out: {why}", file=sys.stderr)
+    if args.csv:
+        write_csv(rows, args.csv)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

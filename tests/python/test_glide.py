@@ -1,0 +1,119 @@
+"""analysis.glide on synthetic core tracks with known answers, its refusals, and the Peierls period it
+shares with inputs/include/peierls.lmp."""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from analysis.glide import glide_measures, peierls_strain  # noqa: E402
+
+NX, NY, B = 150, 60, 0.93e-3
+GP = peierls_strain(NX, NY)
+
+
+def track(sites_of_period, samples=25, start_x=0.07):
+    """gamma and core_x for a core that moves sites_of_period(k) sites during Peierls period k, as one
+    jump in the middle of the period (the core hops; it does not slide)."""
+    n = len(sites_of_period)
+    gamma = np.arange(n * samples + 1) * GP / samples
+    x = np.full(gamma.size, start_x)
+    for k, s in enumerate(sites_of_period):
+        x[k * samples + samples // 2:] += s * B
+    return gamma, x
+
+
+def test_steady_glide_is_one_site_per_period():
+    g, x = track([1] * 60)
+    m, why = glide_measures(g, x, 0, NX, NY, B)
+    assert why is None
+    assert m["ratio"] == pytest.approx(1.0, abs=0.02) and m["direction"] == 1
+    assert m["sites_per_period_mean"] == pytest.approx(1.0) and m["sites_per_period_std"] == pytest.approx(0.0)
+    assert m["stick_fraction"] == 0.0 and m["multi_hop_fraction"] == 0.0
+    assert m["periods"] == pytest.approx(60.0) and m["windows"] == 6
+    # the opposite way: the same ratio, direction -1
+    m2, _ = glide_measures(g, -x, 0, NX, NY, B)
+    assert m2["ratio"] == pytest.approx(m["ratio"]) and m2["direction"] == -1
+
+
+def test_stick_slip_and_speed():
+    # two sites every second period (stick-slip at the Peierls scale), same mean speed
+    g, x = track([0, 2] * 30)
+    m, _ = glide_measures(g, x, 0, NX, NY, B)
+    assert m["ratio"] == pytest.approx(1.0, abs=0.03)
+    assert m["stick_fraction"] == pytest.approx(0.5) and m["multi_hop_fraction"] == pytest.approx(0.5)
+    assert m["sites_per_period_std"] == pytest.approx(1.0)
+    # a core at half the wall's pace (v_d = Nx v_w / 2); the windows see a slowdown in the second half
+    g, x = track([1] * 30 + [0, 1] * 15)
+    m, _ = glide_measures(g, x, 0, NX, NY, B)
+    assert m["window_ratio_min"] == pytest.approx(0.5, abs=0.06)
+    assert m["window_ratio_max"] == pytest.approx(1.0, abs=0.06)
+    assert m["window_ratio_std"] > 0.2
+
+
+def test_start_nan_and_refusals():
+    g, x = track([5] * 10 + [1] * 40)
+    m, _ = glide_measures(g, x, 10 * 25, NX, NY, B)      # from the first drop on: the fast start excluded
+    assert m["ratio"] == pytest.approx(1.0, abs=0.03)
+    x2 = x.copy()
+    x2[::7] = np.nan
+    m2, _ = glide_measures(g, x2, 10 * 25, NX, NY, B)
+    assert m2["nan_fraction"] == pytest.approx(1 / 7, abs=0.01) and m2["ratio"] == pytest.approx(m["ratio"], abs=0.01)
+    m, why = glide_measures(g, np.full(g.size, np.nan), 0, NX, NY, B)
+    assert m is None and "no core" in why
+    m, why = glide_measures(g[:40], x[:40], 0, NX, NY, B)
+    assert m is None and "Peierls periods" in why
+    with pytest.raises(ValueError, match="b > 0"):
+        glide_measures(g, x, 0, NX, NY, 0.0)
+
+
+def test_peierls_period_matches_the_deck(tmp_path):
+    from analysis.lammps_run import run_script
+    inc = ROOT / "inputs" / "include" / "peierls.lmp"
+    run_script(f"variable Nx index {NX}\nvariable Ny index {NY}\ninclude {inc}\n"
+               f"print \"GP $(v_peierls_strain:%.15g)\" file {tmp_path}/gp.txt\n", tmp_path)
+    assert float((tmp_path / "gp.txt").read_text().split()[1]) == pytest.approx(GP, rel=1e-13)
+
+
+def test_glide_study_table_from_case_dirs(tmp_path):
+    """analysis.glide_study measures only finished glide cases with a core track, and says why it left
+    the others out."""
+    import csv
+    import json
+    import os
+    from analysis.series import COLUMNS, OPTIONAL_COLUMNS
+    from analysis.glide_study import main
+
+    def case(name, cls, sites, core=True):
+        d = tmp_path / "sweep" / name
+        d.mkdir(parents=True)
+        g, x = track(sites)
+        cols = COLUMNS + OPTIONAL_COLUMNS
+        rows = [",".join(cols)]
+        for i, (gi, xi) in enumerate(zip(g, x)):
+            vals = dict.fromkeys(cols, 0.0)
+            vals.update(step=i, gamma=gi, core_x=xi if core else float("nan"), core_n=10)
+            rows.append(",".join(str(vals[c]) for c in cols))
+        (d / "shear.csv").write_text("\n".join(rows) + "\n")
+        (d / "case.json").write_text(json.dumps({"variables": {"mu": "0.1"}}))
+        (d / "done.json").write_text(json.dumps({"status": "complete"}))
+        summary = {"parameters": {"Nx": NX, "Ny": NY, "alpha": 0.93, "d": 1e-3, "mu": 0.1, "rate": 0.07},
+                   "results": {"yield": {"index": 25, "gamma": float(g[25])}},
+                   "sweep": {"class": cls, "zbar_trace": []}}
+        (d / "summary.json").write_text(json.dumps(summary))
+        os.utime(d / "summary.json", (2e9, 2e9))          # newer than done.json: current
+    case("a0.93_mu0.1", "glide", [1] * 40)
+    case("a0.93_mu0.5", "breakage", [1] * 40)
+    case("a0.93_mu0.2", "glide", [1] * 40, core=False)
+    out = tmp_path / "glide.csv"
+    assert main([str(tmp_path / "sweep"), "--csv", str(out)]) == 0
+    rows = list(csv.DictReader(out.open()))
+    assert [r["case"] for r in rows] == ["a0.93_mu0.1"]
+    assert float(rows[0]["ratio"]) == pytest.approx(0.93e-3 / B, abs=0.03)   # b = alpha d
+    assert float(rows[0]["stick_fraction"]) == 0.0
+    with pytest.raises(SystemExit):
+        main([str(tmp_path / "nowhere")])
