@@ -4,6 +4,7 @@ paper's figures (analysis.sweep_figures).
 
     /usr/bin/python3 -m analysis.sweep run --preset reduced|paper|tiny [--alphas ...] [--mus ...]
                                            [--np 2] [--partitions 2] [--out runs/sweep] [--set VAR=VALUE ...]
+    /usr/bin/python3 -m analysis.sweep study --preset paper --out runs/paper  (grid + controls + mu_c bisection)
     /usr/bin/python3 -m analysis.sweep aggregate --out runs/sweep        -> runs/sweep/results.csv
     /usr/bin/python3 -m analysis.sweep figures   --out runs/sweep        -> runs/sweep/figures/*.png
     /usr/bin/python3 -m analysis.sweep muc --alpha 0.95 --lo 0 --hi 1 --tol 0.05 [--preset reduced] [--out ...]

@@ -1,16 +1,17 @@
-"""Command line of analysis.sweep (python3 -m analysis.sweep run|aggregate|figures|muc|table|status; the
+"""Command line of analysis.sweep (python3 -m analysis.sweep run|study|aggregate|figures|muc|table|status; the
 package docstring lists the commands). Entry points only: nothing imports this module."""
 import argparse
 import sys
 import time
 from pathlib import Path
 
+from ..files import write_json_atomic
 from ..lammps_run import ROOT
 from ..sweep_figures import make_all, plot_muc
 from .cases import case_dirs, is_finished
 from .muc import muc_for_alpha
 from .presets import PRESETS, grid_cases, preset_variables
-from .results import aggregate, markdown_table, read_results
+from .results import aggregate, markdown_table, muc_from_grid, read_results
 from .runner import SweepInterrupted, run_cases
 
 
@@ -49,6 +50,59 @@ def cmd_run(args):
         path, rows = aggregate(args.out)
         print(path)
     return 0 if len(res["finished"]) == len(cases) else 1
+
+
+def cmd_study(args):
+    """A preset's whole study (its 'study' entry): the grid, the control crystals, then mu_c bisected at
+    every alpha from the bracket the grid gives, each stage timed; results.csv, figures and OUT/study.json."""
+    spec = PRESETS[args.preset].get("study")
+    if spec is None:
+        raise SystemExit(f"preset {args.preset} defines no study (presets with one: "
+                         f"{', '.join(sorted(k for k, v in PRESETS.items() if 'study' in v))})")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    overrides = parse_set(args.set)
+    report = {"preset": args.preset, "overrides": overrides, "stages": {}, "muc": {}}
+
+    def stage(name, cases):
+        print(f"study: {name}: {len(cases)} cases", file=sys.stderr)
+        t0 = time.time()
+        res = run_cases(cases, nprocs=args.np, partitions=args.partitions, progress=not args.no_progress,
+                        launcher=args.launcher)
+        report["stages"][name] = dict(cases=len(cases), finished=len(res["finished"]), failed=sorted(res["failed"]),
+                                      wall_s=round(time.time() - t0, 1))
+        write_json_atomic(report, out / "study.json")
+        return not res["failed"]
+
+    try:
+        ok = stage("grid", grid_cases(out, args.preset, overrides=overrides))
+        ok &= stage("controls", grid_cases(out, args.preset, spec["control_alphas"], spec["control_mus"], overrides,
+                                           dislocation="no"))
+        path, _ = aggregate(out)
+        t0 = time.time()
+        for alpha, (lo, hi) in sorted(muc_from_grid(read_results(path)).items()):
+            if lo is None or hi is None:
+                report["muc"][str(alpha)] = dict(status="no bracket in the grid", lo=lo, hi=hi)
+                continue
+            res = muc_for_alpha(alpha, lo, hi, spec["muc_tol"], args.preset, out, nprocs=args.np,
+                                partitions=args.partitions, overrides=overrides, progress=not args.no_progress,
+                                launcher=args.launcher)
+            report["muc"][str(alpha)] = {k: res.get(k) for k in ("status", "mu_c", "lo", "hi", "uncertainty")}
+            print(f"study: alpha = {alpha}: {res['status']}, mu_c = {res.get('mu_c')} "
+                  f"[{res.get('lo')}, {res.get('hi')}]", file=sys.stderr)
+        report["stages"]["muc"] = dict(wall_s=round(time.time() - t0, 1))
+    except SweepInterrupted as exc:
+        print(f"study: interrupted ({exc}); rerun the same command to resume", file=sys.stderr)
+        return 143
+    except RuntimeError as exc:        # a bisection case that did not finish
+        print(f"study: {exc}", file=sys.stderr)
+        ok = False
+    write_json_atomic(report, out / "study.json")
+    aggregate(out)
+    for p in make_all(out):
+        print(p)
+    print(out / "study.json")
+    return 0 if ok else 1
 
 
 def cmd_aggregate(args):
@@ -138,6 +192,10 @@ def main(argv=None):
     p.add_argument("--keep-restarts", action="store_true",
                    help="keep the shear.<step>.restart files of finished cases (default: deleted, final.restart kept)")
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("study", help="a preset's whole study: grid, control crystals, mu_c bisection")
+    common(p)
+    p.set_defaults(func=cmd_study)
 
     p = sub.add_parser("aggregate", help="write results.csv from the finished cases")
     common(p, with_run=False)

@@ -31,6 +31,7 @@ PRESETS = {
                        strain=0.06, shear_stop="yield", post_yield=0.02, out_every=250, snap_strain=0.02,
                        restart_every=2000),
         alphas=(0.93, 0.97), mus=(0.0, 0.3),
+        study=dict(control_alphas=(0.93,), control_mus=(0.3,), muc_tol=0.15),
         about="Nx=12, Ny=8 (100 particles), rate 0.5/s, 3000 relaxation steps at most; seconds per case",
     ),
     # the full grid in about an hour on 2 cores (docs/sweeps.md: cost model). Built on inputs/in.fast.lmp
@@ -68,6 +69,8 @@ PRESETS = {
                        snap_strain=0.01, restart_every=20000),
         regimes=((0.01, dict(rate=SMALL_MU_RATE, post_yield=5e-4, strain=0.02, snap_strain=1, restart_every=100000)),),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
+        # `analysis.sweep study`: control crystals (no dislocation) and mu_c bisected to +-0.01 (issue #11)
+        study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
         about="Nx=150, Ny=60 (9030 particles), the fast protocol (inputs/in.fast.lmp) with the rate set per "
               f"regime (mu <= 0.01: {SMALL_MU_RATE}/s), shear until after the first drop",
     ),

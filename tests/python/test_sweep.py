@@ -201,6 +201,34 @@ def test_kill_mid_case_then_resume(tmp_path):
         assert s["step"][0] == 0 and np.all(np.diff(s["step"]) <= 250 + 1)
 
 
+def test_study_grid_controls_muc(tmp_path, tiny):
+    """`study` on a copy of the tiny grid: the grid is reused (no launch), the control crystal runs, and
+    mu_c is bisected to the preset's tolerance wherever the grid brackets it; study.json times each stage."""
+    import shutil
+    from analysis.sweep.results import muc_from_grid
+    out, _ = tiny
+    copy = tmp_path / "sweep"
+    shutil.copytree(out, copy, ignore=shutil.ignore_patterns(".sweep"))
+    proc = cli("study", "--preset", "tiny", "--out", copy, "--no-progress")
+    assert proc.returncode == 0, proc.stderr
+    rep = json.loads((copy / "study.json").read_text())
+    assert rep["stages"]["grid"] == dict(cases=4, finished=4, failed=[], wall_s=rep["stages"]["grid"]["wall_s"])
+    assert rep["stages"]["controls"]["finished"] == 1 and is_finished(copy / "a0.93_mu0.3_nodisl")
+    spec = presets.PRESETS["tiny"]["study"]
+    for alpha, (lo, hi) in muc_from_grid(read_csv(out / "results.csv")).items():
+        m = rep["muc"][str(alpha)]
+        if lo is None or hi is None:
+            assert m["status"] == "no bracket in the grid"
+        else:
+            assert m["status"] == "bracketed" and lo <= m["lo"] < m["hi"] <= hi
+            assert m["hi"] - m["lo"] <= spec["muc_tol"] + 1e-12
+    rows = read_csv(copy / "results.csv")
+    assert any(r["dislocation"] == "no" for r in rows)
+    # a preset without a study is refused by name
+    bad = cli("study", "--preset", "reduced", "--out", tmp_path / "x")
+    assert bad.returncode != 0 and "defines no study" in bad.stderr
+
+
 def test_no_row_without_done_json(tmp_path, tiny):
     out, _ = tiny
     import shutil
