@@ -8,6 +8,8 @@ missing one means the case is still running, was killed, or failed. summary.json
 
 summary.json:
   case        the directory
+  analysis_digest  analysis.files.source_digest() of the code that wrote it (analysis.sweep recomputes a
+              summary whose digest differs from the current code's)
   done        done.json as written by the deck (relax_steps, shear_steps, shear_start_step)
   parameters  values read back from log.lammps (analysis.lammps_log.deck_parameters), each only when
               its fully substituted command line is found (Nx Ny alpha d rho dislocation E e nu mu damping dt skin out_every relax_steps
@@ -25,7 +27,7 @@ from pathlib import Path
 
 from .core import find_core
 from .dump import last_frame
-from .files import json_safe, write_json_atomic
+from .files import json_safe, source_digest, write_json_atomic
 from .lammps_log import deck_parameters
 from .series import gamma_at_step, read_series, wall_mean
 from .yield_point import yield_report, yield_rule_of_case
@@ -98,7 +100,7 @@ def summarize(case_dir, **yield_params):
         "core_shear_last_frame": _core(case / "shear.dump", shear),
         "shear_samples": int(len(shear)),
     }
-    return json_safe({"case": str(case), "done": done, "parameters": params,
+    return json_safe({"case": str(case), "analysis_digest": source_digest(), "done": done, "parameters": params,
                    "parameters_missing": [k for k in PARAMETERS if k not in params],
                    "yield_rule": yrep["params"], "results": results})
 

@@ -3,9 +3,12 @@
     write_text_atomic(text, path)     temporary file in the same directory, fsync, os.replace
     write_json_atomic(obj, path)      the same for json.dumps(obj, indent=2)
     json_safe(obj)                    numpy scalars to Python numbers, non-finite floats to None (recursively)
+    source_digest()                   sha256 of the analysis package's sources (what made a derived file)
 
 A reader never sees a half-written file: it sees the old file or the whole new one.
 """
+import functools
+import hashlib
 import json
 import math
 import os
@@ -26,6 +29,17 @@ def json_safe(obj):
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
+
+
+@functools.lru_cache(maxsize=None)
+def source_digest():
+    """sha256 (hex, first 16 digits) over the names and contents of the analysis package's .py files: a
+    derived file (summary.json) that records it is known stale once any analysis code changed."""
+    pkg = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for f in sorted(pkg.rglob("*.py")):
+        h.update(str(f.relative_to(pkg)).encode() + b"\0" + f.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
 
 
 def write_text_atomic(text, path):

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from ..case_summary import summarize
 from ..classify import CLASS_BREAK, classify_case
-from ..files import json_safe, read_json, write_json_atomic, write_text_atomic
+from ..files import json_safe, read_json, source_digest, write_json_atomic, write_text_atomic
 from ..lammps_log import loop_time
 from ..series import read_series, wall_mean
 from ..yield_point import DEFAULTS as YIELD_DEFAULTS, find_yield
@@ -36,7 +36,8 @@ def summary_is_current(case_dir):
     if not (s.exists() and d.exists()) or s.stat().st_mtime < d.stat().st_mtime:
         return False
     try:
-        return "zbar_trace" in json.loads(s.read_text()).get("sweep", {})   # the current summary layout
+        summary = json.loads(s.read_text())
+        return summary.get("analysis_digest") == source_digest() and "zbar_trace" in summary.get("sweep", {})
     except (OSError, ValueError, AttributeError):
         return False
 

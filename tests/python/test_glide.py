@@ -85,6 +85,7 @@ def test_glide_study_table_from_case_dirs(tmp_path):
     import csv
     import json
     import os
+    from analysis.files import source_digest
     from analysis.series import COLUMNS, OPTIONAL_COLUMNS
     from analysis.glide_study import main
 
@@ -101,7 +102,7 @@ def test_glide_study_table_from_case_dirs(tmp_path):
         (d / "shear.csv").write_text("\n".join(rows) + "\n")
         (d / "case.json").write_text(json.dumps({"variables": {"mu": "0.1"}}))
         (d / "done.json").write_text(json.dumps({"status": "complete"}))
-        summary = {"parameters": {"Nx": NX, "Ny": NY, "alpha": 0.93, "d": 1e-3, "mu": 0.1, "rate": 0.07},
+        summary = {"analysis_digest": source_digest(), "parameters": {"Nx": NX, "Ny": NY, "alpha": 0.93, "d": 1e-3, "mu": 0.1, "rate": 0.07},
                    "results": {"yield": {"index": 25, "gamma": float(g[25])}},
                    "sweep": {"class": cls, "zbar_trace": []}}
         (d / "summary.json").write_text(json.dumps(summary))

@@ -229,6 +229,25 @@ def test_study_grid_controls_muc(tmp_path, tiny):
     assert bad.returncode != 0 and "defines no study" in bad.stderr
 
 
+def test_summary_recomputed_when_analysis_code_changed(tmp_path, tiny):
+    """A summary.json written by other analysis code (its analysis_digest differs) is not reused."""
+    import shutil
+    from analysis.files import source_digest
+    from analysis.sweep.results import ensure_summary, summary_is_current
+    out, _ = tiny
+    case = tmp_path / "case"
+    shutil.copytree(sorted(out.glob("a*_mu*"))[0], case)
+    s = json.loads((case / "summary.json").read_text())
+    assert s["analysis_digest"] == source_digest() and summary_is_current(case)
+    s["analysis_digest"] = "0" * 16
+    s["results"]["yield"] = "stale"
+    (case / "summary.json").write_text(json.dumps(s))
+    assert not summary_is_current(case)
+    fresh = ensure_summary(case)
+    assert fresh["analysis_digest"] == source_digest() and fresh["results"]["yield"] != "stale"
+    assert summary_is_current(case)
+
+
 def test_no_row_without_done_json(tmp_path, tiny):
     out, _ = tiny
     import shutil
