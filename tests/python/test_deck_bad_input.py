@@ -44,6 +44,7 @@ BAD = [
     ("yield_after", "-1", "deck variable yield_after = -1 must be >= 0"),
     ("yield_floor", "-1e-7", "deck variable yield_floor = -1e-7 must be >= 0"),
     ("shear_ramp", "-0.01", "deck variable shear_ramp = -0.01 must be >= 0"),
+    ("shear_quench", "maybe", "deck variable shear_quench = maybe must be yes or no"),
     ("thermo_every", "0", "deck variable thermo_every = 0 must be an integer >= 1"),
     ("thermo_every", "1.5", "Expected integer parameter instead of '1.5'", "thermo_every_must_be_an_integer"),
     ("on_error", "ignore", "deck variable on_error = ignore must be quit or next"),

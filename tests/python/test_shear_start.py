@@ -81,3 +81,15 @@ def test_ramp_lowers_the_start_transient(relaxed, tmp_path):
         return np.abs(s["sxy_top"][early] - s["sxy_bot"][early]).max()
 
     assert imbalance(series[0.004]) < 0.5 * imbalance(series[0.0])
+
+
+def test_quench_starts_the_shear_from_rest(relaxed, tmp_path):
+    """shear_quench yes zeroes the bulk's velocities and spins at the start of shear: with the ramp (top
+    wall at rest too) the first series row has no kinetic energy; without it the relaxed crystal still moves."""
+    kw = dict(CASE, resume="relaxed", restart_file=relaxed / "relaxed.restart", shear_ramp=0.002)
+    run_case(tmp_path / "q", shear_quench="yes", **kw)
+    run_case(tmp_path / "n", shear_quench="no", **kw)
+    assert read_series(tmp_path / "q" / "shear.csv")["ke"][0] == 0.0
+    assert read_series(tmp_path / "n" / "shear.csv")["ke"][0] > 0.0
+    log = (tmp_path / "q" / "log.lammps").read_text()
+    assert "velocity bulk set 0.0 0.0 0.0" in log and "set group bulk omega 0.0 0.0 0.0" in log
