@@ -176,6 +176,7 @@ def main(argv=None):
     r.add_argument("--partitions", type=int, default=2)
     r.add_argument("--rates", type=float, nargs="+", help="shear only at these of the study's rates "
                    "(the relaxing first rate always runs)")
+    r.add_argument("--no-jump", action="store_true", help="leave out the velocity-jump starts")
     t = sub.add_parser("table", help="print (and optionally write) the rate table")
     t.add_argument("--out", default="runs/small_mu")
     t.add_argument("--csv")
@@ -191,6 +192,8 @@ def main(argv=None):
         first, rest = study_cases(args.out)
         if args.rates:
             rest = [c for c in rest if float(c["variables"]["rate"]) in args.rates]
+        if args.no_jump:
+            rest = [c for c in rest if not c["name"].endswith("_jump")]
         for batch in (first, rest):
             res = run_cases(batch, nprocs=args.np, partitions=args.partitions)
             if res["failed"]:
