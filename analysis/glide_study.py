@@ -13,6 +13,8 @@ import io
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from .files import write_text_atomic
 from .glide import WINDOW_PERIODS, glide_measures
 from .series import read_series
@@ -25,7 +27,11 @@ COLUMNS = ("case", "alpha", "mu", "Nx", "Ny", "rate", "gamma_star", "periods", "
 
 
 def measure_case(case_dir):
-    """(row dict, None) for a measured glide case, (None, reason) otherwise."""
+    """(row dict, None) for a measured glide case, (None, reason) otherwise. Cases without a core track
+    are left out before their summary is read (it may need recomputing: seconds per case)."""
+    series = read_series(Path(case_dir) / "shear.csv")
+    if not np.isfinite(series["core_x"]).any():
+        return None, "no core position in the series (core_x missing or NaN)"
     s = ensure_summary(case_dir)
     if s["sweep"]["class"] != "glide":
         return None, f"class {s['sweep']['class']}"
@@ -33,7 +39,6 @@ def measure_case(case_dir):
     if y is None:
         return None, "no first drop"
     variables = (s["sweep"].get("case") or {}).get("variables", {})
-    series = read_series(Path(case_dir) / "shear.csv")
     m, why = glide_measures(series["gamma"], series["core_x"], y["index"], p["Nx"], p["Ny"], p["alpha"] * p["d"])
     if m is None:
         return None, why
