@@ -17,6 +17,7 @@ import csv
 import sys
 from pathlib import Path
 
+from .glide import peierls_strain
 from .series import read_series, wall_mean
 from .sweep.cases import read_done
 from .sweep.presets import DECK_FAST, fmt_num
@@ -32,7 +33,7 @@ PAPER_RATE = 1e-3
 # gamma* ~ 5e-4, 1.2e-3, 4.6e-3 at mu = 0, 1e-3, 0.01)
 STRAIN_CAP = {0.0: 3e-3, 1e-3: 6e-3, 0.01: 0.02}
 JUMP_STRAIN_CAP = 1.5e-3                      # the jump-start cases shear to a fixed strain (no stop rule)
-PEIERLS = 1.0 / (150 * 3 ** 0.5 / 2 * 61)     # Peierls period of strain at Nx = 150, Ny = 60
+PEIERLS = peierls_strain(150, 60)             # the study is at the paper size
 RULE = dict(shear_stop="yield", yield_drop="0.002", yield_floor="1e-7", yield_after=f"{0.5 * PEIERLS:.6g}",
             post_yield="5e-4", snap_strain="1")
 
@@ -175,6 +176,7 @@ def main(argv=None):
     r.add_argument("--partitions", type=int, default=2)
     r.add_argument("--rates", type=float, nargs="+", help="shear only at these of the study's rates "
                    "(the relaxing first rate always runs)")
+    r.add_argument("--no-jump", action="store_true", help="leave out the velocity-jump starts")
     t = sub.add_parser("table", help="print (and optionally write) the rate table")
     t.add_argument("--out", default="runs/small_mu")
     t.add_argument("--csv")
@@ -190,6 +192,8 @@ def main(argv=None):
         first, rest = study_cases(args.out)
         if args.rates:
             rest = [c for c in rest if float(c["variables"]["rate"]) in args.rates]
+        if args.no_jump:
+            rest = [c for c in rest if not c["name"].endswith("_jump")]
         for batch in (first, rest):
             res = run_cases(batch, nprocs=args.np, partitions=args.partitions)
             if res["failed"]:
