@@ -48,15 +48,6 @@ if(LAMMPS_VERSION_NUMBER GREATER 20211231 AND LAMMPS_VERSION_NUMBER LESS 2025020
   message(WARNING "LAMMPS ${LAMMPS_VERSION_NUMBER} is untested: the plugin is tested with 29 Sep 2021 and "
                   "4 Jul 2026, and some of the interfaces in lammps_compat.h changed between 2022 and 2025")
 endif()
-# pair granular/hmt still uses the neighbour-request and pair interfaces of 29 Sep 2021; its port to the
-# later releases is pending (issue #12), so it is left out of the plugin built against them
-if(LAMMPS_VERSION_NUMBER LESS 20220101)
-  set(WITH_GRANULAR_HMT ON)
-else()
-  set(WITH_GRANULAR_HMT OFF)
-  message(STATUS "pair granular/hmt left out: not ported to LAMMPS ${LAMMPS_VERSION_NUMBER} yet")
-endif()
-
 string(TOUPPER "${LAMMPS_SIZES}" _sizes)
 if(NOT _sizes MATCHES "^(SMALLBIG|BIGBIG|SMALLSMALL)$")
   message(FATAL_ERROR "LAMMPS_SIZES must be smallbig, bigbig or smallsmall, not ${LAMMPS_SIZES}")
@@ -74,11 +65,8 @@ add_library(dislocationplugin MODULE
   lammps_plugin/fix_stress_wall_store.cpp
   lammps_plugin/compute_coord_mean.cpp
   lammps_plugin/compute_dislocation_core.cpp
-  lammps_plugin/compute_stress_wall.cpp)
-if(WITH_GRANULAR_HMT)
-  target_sources(dislocationplugin PRIVATE lammps_plugin/pair_granular_hmt.cpp)
-  target_compile_definitions(dislocationplugin PRIVATE DISLOCATION_WITH_GRANULAR_HMT)
-endif()
+  lammps_plugin/compute_stress_wall.cpp
+  lammps_plugin/pair_granular_hmt.cpp)
 target_include_directories(dislocationplugin PRIVATE "${LAMMPS_SOURCE_DIR}/src")
 target_compile_definitions(dislocationplugin PRIVATE LAMMPS_${_sizes}
                            DISLOCATION_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER})

@@ -14,9 +14,7 @@
 #include "compute_stress_wall.h"
 #include "fix_dislocation_lattice.h"
 #include "fix_stress_wall_store.h"
-#ifdef DISLOCATION_WITH_GRANULAR_HMT    // left out where not ported yet (CMakeLists.txt)
 #include "pair_granular_hmt.h"
-#endif
 
 using namespace LAMMPS_NS;
 
@@ -88,8 +86,6 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       (void *) &compute_creator<ComputeDislocationCore>);
   add(reg, lmp, handle, "compute", "stress/wall", "shear and normal stress on two wall groups",
       (void *) &compute_creator<ComputeStressWall>);
-#ifdef DISLOCATION_WITH_GRANULAR_HMT
   add(reg, lmp, handle, "pair", "granular/hmt", "Hertz-Mindlin-Tsuji-Coulomb granular contacts, one material, 2d",
       (void *) &pair_creator<PairGranularHMT>);
-#endif
 }

@@ -10,7 +10,6 @@ set(TEST_ENV
   "LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR}"
   "LAMMPS_RELEASE=${LAMMPS_RELEASE}"
   "PLUGIN_BUILD_DIR=${CMAKE_BINARY_DIR}"
-  "WITH_GRANULAR_HMT=$<BOOL:${WITH_GRANULAR_HMT}>"
   "PYTHONPATH=${CMAKE_SOURCE_DIR}"
   "PYTHONDONTWRITEBYTECODE=1"
   "OMPI_MCA_rmaps_base_oversubscribe=1"
@@ -29,7 +28,3 @@ foreach(file ${PYTHON_TESTS})
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(py_${name} PROPERTIES ENVIRONMENT "${TEST_ENV}" TIMEOUT 1200)
 endforeach()
-if(NOT WITH_GRANULAR_HMT)
-  # every test of the file is skipped (tests/python/conftest.py): CTest lists it as skipped, not passed
-  set_tests_properties(py_test_pair_granular_hmt PROPERTIES SKIP_REGULAR_EXPRESSION "[0-9]+ skipped in")
-endif()

@@ -4,9 +4,7 @@ set -euo pipefail
 out=$(printf 'plugin load %s\nplugin list\n' "$DISLOCATION_PLUGIN" | "$LMP_BINARY" -log none -echo none)
 styles=("fix style plugin dislocation/lattice" "fix style plugin STRESS/WALL/STORE"
         "compute style plugin coord/mean" "compute style plugin dislocation/core"
-        "compute style plugin stress/wall")
-# WITH_GRANULAR_HMT=0: the pair is not built for this LAMMPS release yet (CMakeLists.txt)
-[ "${WITH_GRANULAR_HMT:-1}" = 1 ] && styles+=("pair style plugin granular/hmt")
+        "compute style plugin stress/wall" "pair style plugin granular/hmt")
 for style in "${styles[@]}"; do
   grep -qF "$style" <<<"$out" || { echo "FAIL: '$style' missing from plugin list"; echo "$out"; exit 1; }
 done
