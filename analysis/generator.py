@@ -20,11 +20,12 @@ rounded to 15 significant digits, because LAMMPS substitutes ${L} and ${H} (equa
 "%.15g"; that reproduces the deck's box exactly.
 
 Mass: the plugin sets m = rho*pi*d^3/6 directly. read_data (atom_style sphere) instead takes a density
-and computes the mass. In the project's LAMMPS (29 Sep 2021, src/atom_vec_sphere.cpp, data_atom_post)
-that is ALWAYS the sphere volume, rmass = density * (4*pi/3 * r*r*r) with r = diameter/2, also in 2d (only
-`set density/disc` uses the disc area pi*r^2 there); newer LAMMPS versions use the area for 2d systems.
-data_density() finds the data-file density, to the last bit, whose LAMMPS mass equals m exactly for the
-chosen convention ('volume', the default matching this LAMMPS, or 'area').
+and computes the mass, rmass = density * (c * r*r*r) with r = diameter/2, the sphere volume also in 2d
+(src/atom_vec_sphere.cpp, data_atom_post; only `set density/disc` uses the disc area pi*r^2). Its factor c
+is 4*pi/3 computed as 4.0*MY_PI/3.0 in LAMMPS 29 Sep 2021 ('volume-2021') and the constant MY_4PI3 in
+4 Jul 2026 ('volume'): one ulp apart. data_density() finds the data-file density, to the last bit, whose
+LAMMPS mass equals m exactly for the chosen convention ('volume', 'volume-2021' or 'area';
+release_convention() names the one of a release of scripts/lammps-releases).
 
 CLI:  /usr/bin/python3 -m analysis.generator --Nx 20 --Ny 10 --alpha 0.93 -o conf.data
 """
@@ -122,15 +123,26 @@ def target_mass(d, rho):
     return rho * math.pi * d * d * d / 6.0
 
 
+# 4*pi/3 as read_data's sphere mass evaluates it, per convention
+SPHERE_FACTOR = {"volume": 4.18879020478639098461, "volume-2021": 4.0 * math.pi / 3.0}
+CONVENTIONS = (*SPHERE_FACTOR, "area")
+
+
+def release_convention(release):
+    """The mass convention of the read_data of a LAMMPS release of scripts/lammps-releases."""
+    return "volume-2021" if release == "2021" else "volume"
+
+
 def lammps_mass(density, diameter, convention="volume"):
     """The mass LAMMPS's read_data gives a sphere-style atom (same floating-point steps):
-    volume: density * (4*pi/3 * r*r*r); area: density * (pi * r*r); r = 0.5*diameter."""
+    volume, volume-2021: density * (c * r*r*r) with c = SPHERE_FACTOR[convention]; area: density * (pi * r*r);
+    r = 0.5*diameter."""
     r = 0.5 * diameter
-    if convention == "volume":
-        return density * (4.0 * math.pi / 3.0 * r * r * r)
+    if convention in SPHERE_FACTOR:
+        return density * (SPHERE_FACTOR[convention] * r * r * r)
     if convention == "area":
         return density * (math.pi * r * r)
-    raise ValueError(f"convention must be 'volume' or 'area', not {convention!r}")
+    raise ValueError(f"convention must be one of {', '.join(CONVENTIONS)}, not {convention!r}")
 
 
 def data_density(d, rho, convention="volume", max_ulps=64):
@@ -178,8 +190,9 @@ def main(argv=None):
     ap.add_argument("--rho", type=float, default=1000.0, help="density [kg/m^3] (default %(default)s)")
     ap.add_argument("--dislocation", choices=("yes", "no"), default="yes")
     ap.add_argument("--types", type=int, nargs=3, default=TYPES, metavar=("BULK", "BOTTOM", "TOP"))
-    ap.add_argument("--mass-convention", choices=("volume", "area"), default="volume",
-                    help="how the LAMMPS reading the file turns density into mass (29Sep2021: volume)")
+    ap.add_argument("--mass-convention", choices=CONVENTIONS, default="volume",
+                    help="how the LAMMPS reading the file turns density into mass (4Jul2026: volume, "
+                         "29Sep2021: volume-2021)")
     ap.add_argument("-o", "--output", required=True)
     args = ap.parse_args(argv)
     try:

@@ -11,6 +11,7 @@
    Zbar identical, after 5000 steps); final positions to 1e-12 m (seen ~1e-16 m), velocities to 1e-9
    of the relaxation's velocity scale (seen ~2e-13 of it).
 """
+import os
 import re
 import sys
 from pathlib import Path
@@ -23,8 +24,8 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from analysis.dump import read_dump  # noqa: E402
-from analysis.generator import (box_bounds, build_atoms, data_density, lammps_mass, target_mass,  # noqa: E402
-                                write_data)
+from analysis.generator import (box_bounds, build_atoms, data_density, lammps_mass, release_convention,  # noqa: E402
+                                target_mass, write_data)
 from analysis.lammps_run import DECK, run_script  # noqa: E402
 
 D, RHO = 1.0e-3, 1000.0
@@ -97,7 +98,8 @@ def run_pair(tmp, nx, ny, alpha, dislocation=True, relax_steps=None, out_every=1
                + f"include {ROOT / 'inputs/include/geometry.lmp'}\n" + CONFIG_DUMP + tail,
                pdir, timeout=300)
     ddir.mkdir(parents=True, exist_ok=True)
-    write_data(ddir / "conf.data", nx, ny, alpha, D, RHO, dislocation)
+    write_data(ddir / "conf.data", nx, ny, alpha, D, RHO, dislocation,
+               convention=release_convention(os.environ.get("LAMMPS_RELEASE")))
     run_script(variables(ddir, **over) + geometry_from_data(ddir / "conf.data") + CONFIG_DUMP + tail, ddir,
                timeout=300)
     return pdir, ddir
@@ -107,12 +109,14 @@ def run_pair(tmp, nx, ny, alpha, dislocation=True, relax_steps=None, out_every=1
 
 def test_density_gives_the_exact_mass():
     m = target_mass(D, RHO)
-    dens = data_density(D, RHO)
-    assert lammps_mass(dens, D) == m
-    assert float(repr(dens)) == dens
-    # why the search is needed: the plain density is one ulp off in the volume convention
-    assert lammps_mass(RHO, D) != m
-    assert lammps_mass(data_density(D, RHO, "area"), D, "area") == m
+    for convention in ("volume", "volume-2021", "area"):
+        dens = data_density(D, RHO, convention)
+        assert lammps_mass(dens, D, convention) == m, convention
+        assert float(repr(dens)) == dens
+    # why the search is needed: with 29 Sep 2021's factor the plain density is one ulp off
+    assert lammps_mass(RHO, D, "volume-2021") != m
+    assert lammps_mass(1.0, D, "volume") != lammps_mass(1.0, D, "volume-2021")
+    assert release_convention("2021") == "volume-2021" and release_convention("2026") == "volume"
 
 
 @pytest.mark.parametrize("nx,ny,dislocation", [(20, 10, True), (7, 6, True), (7, 6, False), (2, 4, True)])
