@@ -1,6 +1,7 @@
 """One source of truth per fact: each test parses every copy of one fact and fails when a copy drifts.
 
-    Tsuji's kappa(e) polynomial  inputs/include/model.lmp (twice, and its derivative), pair_granular_hmt.cpp,
+    Tsuji's kappa(e) polynomial  inputs/include/model.lmp (twice, and its derivative), pair_granular_hmt.cpp (in
+                                 the summation order of each LAMMPS version's stock pair granular),
                                  analysis/force_law.py (KAPPA_COEFFS, the reference)
     the case CSV columns         inputs/include/outputs.lmp (header, row, thermo), analysis/series.py; relax.lmp and
                                  shear.lmp use the row variable, never a copy of it
@@ -50,9 +51,12 @@ def test_tsuji_coefficients_agree():
     target = re.search(r"variable kappa_target equal \"\(([^)]*)\)", model)[1]
     newton = re.search(r"v_e_pair-\(\(([^)]*)\)-v_kappa_target\)/\(([^)]*)\)", model)
     cpp = (PLUGIN / "pair_granular_hmt.cpp").read_text()
-    pair = re.search(r"damp_coeff = (.*?);", cpp, re.S)[1]
+    body_2021 = re.search(r"double tsuji_alpha_2021\(double e\)\n\{(.*?)\n\}", cpp, re.S)[1]
+    body_2023 = re.search(r"double tsuji_alpha_2023\(double e\)\n\{(.*?)\n\}", cpp, re.S)[1]
+    sum_2023 = " ".join(re.findall(r"alpha \+?= (.*?);", body_2023, re.S))
     copies = {"model.lmp kappa_target": lmp_poly(target, "e"), "model.lmp Newton step": lmp_poly(newton[1], "e_pair"),
-              "pair_granular_hmt.cpp": cpp_poly(pair, "cor")}
+              "pair_granular_hmt.cpp (2021 order)": cpp_poly(re.search(r"return (.*?);", body_2021, re.S)[1], "e"),
+              "pair_granular_hmt.cpp (2023 order)": cpp_poly(sum_2023, "e")}
     for where, coeffs in copies.items():
         assert coeffs == ref, where
     derivative = lmp_poly(newton[2], "e_pair")
@@ -73,7 +77,10 @@ def test_csv_columns_have_one_source():
     header = re.search(r'^variable series_header string "([^"]+)"', out, re.M)[1].split(",")
     row = re.search(r"""^variable series_row string '"([^"]+)"'""", out, re.M)[1].split(",")
     thermo = re.search(r"^thermo_style custom (.*)$", out, re.M)[1].split()
-    names = [m[1] or m[2] for m in (re.fullmatch(r"\$\((?:(step)|v_(\w+)(?::%\.10g)?)\)", f) for f in row)]
+    # a field reads a variable of the column's name, or the compute that variable is defined as (outputs.lmp says why)
+    defined_as = {ref: name for name, ref in re.findall(r"^variable (\w+)\s+equal (c_\w+\[\d+\])", out, re.M)}
+    fields = [re.fullmatch(r"\$\((?:(step)|v_(\w+)|(c_\w+\[\d+\]))(?::%\.10g)?\)", f) for f in row]
+    names = [m[1] or m[2] or defined_as.get(m[3]) for m in fields]
     assert names == header
     assert [t[2:] if t.startswith("v_") else t for t in thermo] == header
     assert tuple(header) == series.COLUMNS + series.OPTIONAL_COLUMNS    # the deck writes both
@@ -99,10 +106,10 @@ def test_atom_types_have_one_source():
 # (deck variable, C++ file, C++ variable): the deck's condition and the style's condition, as sets of
 # (comparison, bound), must be the same
 RANGES = [
-    ("nu", "pair_granular_hmt.cpp", "nu"),
-    ("e", "pair_granular_hmt.cpp", "e_rest"),
-    ("E", "pair_granular_hmt.cpp", "e_young"),
-    ("mu", "pair_granular_hmt.cpp", "mu"),
+    ("nu", "pair_granular_hmt.cpp", "m.nu"),
+    ("e", "pair_granular_hmt.cpp", "m.e"),
+    ("E", "pair_granular_hmt.cpp", "m.E"),
+    ("mu", "pair_granular_hmt.cpp", "m.mu"),
     ("alpha", "fix_dislocation_lattice.cpp", "alpha"),
     ("d", "fix_dislocation_lattice.cpp", "diameter"),
     ("rho", "fix_dislocation_lattice.cpp", "density"),
@@ -118,6 +125,7 @@ def test_parameter_ranges_agree(var, source, cvar):
     cond = re.search(rf'^if "([^"]*\$\{{{var}\}}\s*[<>][^"]*)" then "variable deck_failed', deck, re.M)[1]
     deck_set = {(op, float(b)) for op, b in re.findall(rf"\$\{{{var}\}}\s*{CMP}", cond)}
     cpp = (PLUGIN / source).read_text()
-    ccond = re.search(rf"if \((.*\b{cvar}\s*[<>].*?)\)\s*(?:error|\n)", cpp)[1]
-    cpp_set = {(op, float(b)) for op, b in re.findall(rf"\b{cvar}\s*{CMP}", ccond)}
+    c = re.escape(cvar)
+    ccond = re.search(rf"if \((.*\b{c}\s*[<>].*?)\)\s*(?:error|\n)", cpp)[1]
+    cpp_set = {(op, float(b)) for op, b in re.findall(rf"\b{c}\s*{CMP}", ccond)}
     assert deck_set and deck_set == cpp_set, (cond, ccond)
