@@ -1,20 +1,31 @@
 """Malformed deck variables stop the run before anything is simulated, with an error naming the variable
 and a non-zero exit, and leave no done.json (the marker of a finished case). Table: docs/reliability.md."""
+import os
+
 import pytest
 
 from analysis.lammps_run import run_case
+
+
+def beyond_double_range(name, value):
+    """A number beyond the double range: LAMMPS 2025+ refuses its text ('out of range', the echoed command names
+    the variable); 29 Sep 2021 reads it as inf and the deck's finiteness check names it."""
+    if os.environ.get("LAMMPS_RELEASE") == "2021":
+        return (f"deck variable {name} = {value} is not a finite number",)
+    return (f"Floating point number {value} in input script or data file is out of range", f"{name}_must_be_a_number")
+
 
 # (variable, value, texts the error must contain). Every numeric variable is checked for its range and for
 # finiteness by the deck (inputs/include/check_params.lmp) before LAMMPS uses it; geometry that fix
 # dislocation/lattice would reject fails there first, with the variable's name.
 BAD = [
     ("mu", "-0.1", "deck variable mu = -0.1 must be >= 0"),
-    ("mu", "abc", "Variable mu_must_be_a_number"),
-    ("mu", "nan", "Variable mu_must_be_a_number"),
-    ("mu", "inf", "Variable mu_must_be_a_number"),
-    ("mu", "1e400", "deck variable mu = 1e400 is not a finite number"),
+    ("mu", "abc", "Expected floating point parameter instead of 'abc'", "mu_must_be_a_number"),
+    ("mu", "nan", "Expected floating point parameter instead of 'nan'", "mu_must_be_a_number"),
+    ("mu", "inf", "Expected floating point parameter instead of 'inf'", "mu_must_be_a_number"),
+    ("mu", "1e400", *beyond_double_range("mu", "1e400")),
     ("E", "0", "deck variable E = 0 must be > 0"),
-    ("E", "-1e400", "deck variable E = -1e400 is not a finite number"),
+    ("E", "-1e400", *beyond_double_range("E", "-1e400")),
     ("nu", "0.6", "deck variable nu = 0.6 must lie in (-1, 0.5]"),
     ("nu", "-1", "deck variable nu = -1 must lie in (-1, 0.5]"),
     ("e", "1.5", "deck variable e = 1.5 must lie in (0, 1]"),
@@ -22,7 +33,7 @@ BAD = [
     ("dt", "-1e-6", "deck variable dt = -1e-6 must be > 0"),
     ("dt", "5e-5", "ERROR: timestep dt = 5e-5 s exceeds the safe limit"),
     ("rate", "0", "deck variable rate = 0 must be > 0"),
-    ("rate", "fast", "Variable rate_must_be_a_number"),
+    ("rate", "fast", "Expected floating point parameter instead of 'fast'", "rate_must_be_a_number"),
     ("strain", "-1", "deck variable strain = -1 must be > 0"),
     ("relax_steps", "-5", "deck variable relax_steps = -5 must be an integer >= 0"),
     ("relax_steps", "1e3", "Expected integer parameter instead of '1e3'", "relax_steps_must_be_an_integer"),
@@ -56,7 +67,7 @@ BAD = [
     ("Ny", "8.0", "Expected integer parameter instead of '8.0'", "Ny_must_be_an_integer"),
     ("alpha", "0.5", "deck variable alpha = 0.5 must lie in [0.8, 1.0]"),
     ("alpha", "1.01", "deck variable alpha = 1.01 must lie in [0.8, 1.0]"),
-    ("alpha", "x", "Variable alpha_must_be_a_number"),
+    ("alpha", "x", "Expected floating point parameter instead of 'x'", "alpha_must_be_a_number"),
     ("d", "-1e-3", "deck variable d = -1e-3 must be > 0"),
     ("rho", "0", "deck variable rho = 0 must be > 0"),
     ("plugin", "/nonexistent/plugin.so", "/nonexistent/plugin.so"),
@@ -79,7 +90,16 @@ def test_bad_deck_variable_is_rejected(tmp_path, name, value, message):
     assert not (tmp_path / "shear.csv").exists()
 
 
-@pytest.mark.granular_hmt
+def test_restitution_below_its_range_is_rejected(tmp_path):
+    """damping restitution needs e >= 0.11415: below, the e_pair giving the rebound e is negative."""
+    proc = run_case(tmp_path, check=False, Nx=10, Ny=6, relax_steps=100, rate=1.0, strain=0.001, e=0.1,
+                    damping="restitution")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 1, out[-1500:]
+    assert "deck variable e = 0.1 must be >= 0.11415 with damping = restitution" in out, out[-1500:]
+    assert not (tmp_path / "done.json").exists()
+
+
 def test_nu_one_half_is_accepted(tmp_path):
     """nu = 0.5 (incompressible) is in the range of the pair styles, and now of the deck."""
     proc = run_case(tmp_path, check=False, Nx=10, Ny=6, relax_steps=100, rate=1.0, strain=0.001, nu=0.5,

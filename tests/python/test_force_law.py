@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from analysis import force_law as fl
 from analysis.lammps_run import LammpsError, run_case, run_script
@@ -292,7 +293,7 @@ def test_coulomb_limit(tmp_path, mu):
 
 # ---- model.lmp's own logic -------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("e", [0.05, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9, 0.99, 1.0])
+@pytest.mark.parametrize("e", [0.11415, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9, 0.99, 1.0])
 def test_restitution_newton_solve(tmp_path, e):
     p1, p2 = contact_at(0.0)
     res = run(tmp_path, "n", two_particles(p1, p2, e=e, damping="restitution", body=""))
@@ -301,6 +302,20 @@ def test_restitution_newton_solve(tmp_path, e):
     if e in (0.3, 0.6):
         res = run(tmp_path, "p", two_particles(p1, p2, e=e, damping="paper", body=""))
         assert res["e_pair"] == e                          # 'paper' passes e through untouched
+
+
+def test_restitution_below_the_fit_is_an_error(tmp_path):
+    """Below e = 0.1141407 (sqrt(2) kappa(e) = kappa(0)) the e_pair giving the rebound e is negative: model.lmp
+    stops, and the deck's own check (check_params.lmp) uses that root rounded up."""
+    root = brentq(lambda e: math.sqrt(2) * fl.kappa(e) - fl.kappa(0.0), 0.01, 0.5, xtol=1e-15)
+    assert fl.e_pair_for(0.11415) >= 0.0 > fl.e_pair_for(0.11414)
+    assert math.ceil(root * 1e5) / 1e5 == 0.11415
+    deck = (ROOT / "inputs/include/check_params.lmp").read_text()
+    assert '${damping} == restitution && ${e} < 0.11415"' in deck
+    p1, p2 = contact_at(0.0)
+    with pytest.raises(LammpsError) as err:
+        run(tmp_path, "low", two_particles(p1, p2, e=0.05, damping="restitution", body="run 0"))
+    assert "ERROR: -var damping restitution needs e >= 0.1141407, not 0.05" in err.value.output
 
 
 def test_unknown_damping_is_an_error(tmp_path):
