@@ -13,8 +13,7 @@ fix ID with stock's layout, so it takes stock's history over), sets the pair sty
 protocol. Forces and torques are compared per atom relative to the largest magnitude, positions relative
 to d. Asserted: the issue's 1e-12; observed when written (GCC 12, x86-64, AVX2 and generic kernels):
 every comparison bitwise identical, on 1 and 2 ranks, after 2000 steps and across write/read_restart.
-The "native" checks at the end build their crystal with stock commands only, so they run with a plugin
-that holds nothing but this pair; every check runs against the lmp and plugin the test tree is configured
+The "native" checks at the end build their crystal with stock commands only; every check runs against the lmp and plugin the test tree is configured
 with (29 Sep 2021 or 4 Jul 2026: the style reproduces the arithmetic of the version it is compiled for).
 """
 import math
@@ -438,8 +437,8 @@ comm_modify vel yes
 
 
 # ---- the same checks on a crystal made by stock commands only ---------------------------------------------
-# These need nothing of the plugin but the pair style, so they also run where only granular/hmt is built
-# (a LAMMPS version the other styles are not ported to yet). A periodic hexagonal crystal, spacing 0.998 d,
+# These need nothing of the plugin but the pair style: its checks without the deck's fixes and walls (a
+# crystal of other radii and masses among them). A periodic hexagonal crystal, spacing 0.998 d,
 # shaken (random velocities) by stock pair granular for 2000 steps: contacts open, close and slide
 # (mu = 0.1); its restart (with stock's contact history) is continued by both pair styles.
 
