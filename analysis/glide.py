@@ -10,7 +10,8 @@ gamma_P = b / (N_x H) = 1 / (N_x (sqrt 3 / 2)(N_y + 1)) (inputs/include/peierls.
 glide_measures fits that ratio over the glide (the samples after the first drop), and describes how steady
 the glide is: the ratio over consecutive windows of a few Peierls periods (its spread), and the core's
 displacement over each single Peierls period (stick: less than half a site; multi-site hops: more than one
-and a half).
+and a half). Given the wall stress too, the stress side of the same periods: its mean, and its swing (max - min)
+within each period, the saw-tooth of a core that sticks while the crystal loads and hops when it yields.
 """
 import math
 
@@ -25,7 +26,7 @@ def peierls_strain(Nx, Ny):
     return 1.0 / (Nx * math.sqrt(3.0) / 2.0 * (Ny + 1))
 
 
-def glide_measures(gamma, core_x, start, Nx, Ny, b, window_periods=WINDOW_PERIODS):
+def glide_measures(gamma, core_x, start, Nx, Ny, b, window_periods=WINDOW_PERIODS, sxy=None):
     """v_d / (N_x v_w) and the steadiness of the glide from sample `start` (the first drop) to the end.
 
     gamma, core_x: the series (core_x in the same length unit as b; NaN where no core was found).
@@ -33,10 +34,12 @@ def glide_measures(gamma, core_x, start, Nx, Ny, b, window_periods=WINDOW_PERIOD
     may glide either way), direction (+1/-1), periods (Peierls periods of glide), window_ratio_{mean,std,
     min,max} (over consecutive windows of window_periods periods), sites_per_period_{mean,std} and
     stick_fraction / multi_hop_fraction (single periods with |displacement| < 0.5 b / > 1.5 b),
-    nan_fraction (samples without a core in the glide)."""
+    nan_fraction (samples without a core in the glide). With sxy (the wall stress series, any unit): sxy_mean over
+    the glide, and sxy_swing_{mean,max}: the stress range within each Peierls period, over the periods."""
     g = np.asarray(gamma, float)[start:]
     x = np.asarray(core_x, float)[start:]
     ok = np.isfinite(x) & np.isfinite(g)
+    sig = None if sxy is None else np.asarray(sxy, float)[start:]
     if b <= 0 or Nx <= 0 or Ny < 0:
         raise ValueError(f"need b > 0, Nx > 0, Ny >= 0 (got b = {b}, Nx = {Nx}, Ny = {Ny})")
     if not ok.any():
@@ -68,4 +71,11 @@ def glide_measures(gamma, core_x, start, Nx, Ny, b, window_periods=WINDOW_PERIOD
     out.update(sites_per_period_mean=float(sites.mean()), sites_per_period_std=float(sites.std()),
                stick_fraction=float(np.mean(np.abs(sites) < 0.5)),
                multi_hop_fraction=float(np.mean(np.abs(sites) > 1.5)))
+    if sig is not None:
+        g_s, s_s = g[np.isfinite(sig)], sig[np.isfinite(sig)]
+        swings = [np.ptp(s_s[(g_s >= lo) & (g_s <= hi)]) for lo, hi in zip(grid[:-1], grid[1:])
+                  if np.count_nonzero((g_s >= lo) & (g_s <= hi)) >= 2]
+        out.update(sxy_mean=float(s_s[(g_s >= grid[0]) & (g_s <= grid[-1])].mean()),
+                   sxy_swing_mean=float(np.mean(swings)) if swings else None,
+                   sxy_swing_max=float(np.max(swings)) if swings else None)
     return out, None

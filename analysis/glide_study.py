@@ -1,11 +1,13 @@
 """v_d / (N_x v_w) for the glide cases of one or more sweep directories (issue #14, docs/reproduction.md).
 
     /usr/bin/python3 -m analysis.glide_study runs/paper [more dirs] [--csv docs/images/reproduction/glide_speed.csv]
+        [--plot FILE]
 
 Every finished case classified glide (summary.json's sweep block) whose shear.csv has the core_x column is
-measured by analysis.glide.glide_measures from its first drop to the end of the shear. Prints a markdown
+measured by analysis.glide.glide_measures from its first drop to the end of the shear (core and wall sigma_xy/E). Prints a markdown
 table (alpha down, mu across: the ratio and, in brackets, its spread over windows of a few Peierls periods)
-and the cases left out with the reason; --csv writes one row per measured case.
+and the cases left out with the reason; --csv writes one row per measured case; --plot draws, per measured
+case, the core's displacement in sites and the wall sigma_xy/E against the Peierls periods since the first drop.
 """
 import argparse
 import csv
@@ -17,13 +19,13 @@ import numpy as np
 
 from .files import write_text_atomic
 from .glide import WINDOW_PERIODS, glide_measures
-from .series import read_series
+from .series import read_series, wall_mean
 from .sweep.cases import case_dirs, is_finished
 from .sweep.results import ensure_summary
 
 COLUMNS = ("case", "alpha", "mu", "Nx", "Ny", "rate", "gamma_star", "periods", "ratio", "window_ratio_std",
            "window_ratio_min", "window_ratio_max", "sites_per_period_mean", "sites_per_period_std",
-           "stick_fraction", "multi_hop_fraction", "nan_fraction")
+           "stick_fraction", "multi_hop_fraction", "nan_fraction", "sxy_mean", "sxy_swing_mean", "sxy_swing_max")
 
 
 def measure_case(case_dir):
@@ -39,10 +41,11 @@ def measure_case(case_dir):
     if y is None:
         return None, "no first drop"
     variables = (s["sweep"].get("case") or {}).get("variables", {})
-    m, why = glide_measures(series["gamma"], series["core_x"], y["index"], p["Nx"], p["Ny"], p["alpha"] * p["d"])
+    m, why = glide_measures(series["gamma"], series["core_x"], y["index"], p["Nx"], p["Ny"], p["alpha"] * p["d"],
+                            sxy=wall_mean(series)[0])
     if m is None:
         return None, why
-    row = dict(case=Path(case_dir).name, alpha=p["alpha"], mu=float(p.get("mu", variables.get("mu"))),
+    row = dict(case=Path(case_dir).name, dir=str(case_dir), b=p["alpha"] * p["d"], alpha=p["alpha"], mu=float(p.get("mu", variables.get("mu"))),
                Nx=p["Nx"], Ny=p["Ny"], rate=p.get("rate"), gamma_star=y["gamma"])
     row.update({k: m.get(k) for k in COLUMNS if k in m})
     return row, None
@@ -77,6 +80,33 @@ def markdown(rows):
     return "\n".join(lines)
 
 
+def plot_tracks(rows, path):
+    """The measured cases' core displacement (sites) and wall sigma_xy/E against Peierls periods since the drop."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from .glide import peierls_strain
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for r in rows:
+        series = read_series(Path(r["dir"]) / "shear.csv")
+        g, x = np.asarray(series["gamma"], float), np.asarray(series["core_x"], float)
+        i0 = int(np.argmin(np.abs(g - r["gamma_star"])))
+        periods = (g[i0:] - g[i0]) / peierls_strain(r["Nx"], r["Ny"])
+        sites = (x[i0:] - x[i0]) / r["b"]
+        label = f"α = {r['alpha']:g}, μ = {r['mu']:g}"
+        top.plot(periods, sites, lw=1, label=label)
+        bottom.plot(periods, wall_mean(series)[0][i0:], lw=1, label=label)
+    top.set_ylabel("core displacement [sites]")
+    bottom.set_ylabel("σ_xy / E (wall mean)")
+    bottom.set_xlabel("Peierls periods since the first drop")
+    top.legend(fontsize=8)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    Path(path).write_bytes(buf.getvalue())
+
+
 def write_csv(rows, path):
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=COLUMNS, extrasaction="ignore", lineterminator="\n")
@@ -90,6 +120,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="python3 -m analysis.glide_study", description=__doc__.split("\n\n")[0])
     ap.add_argument("dirs", nargs="+", type=Path, help="sweep directories")
     ap.add_argument("--csv", type=Path, help="write one row per measured case here")
+    ap.add_argument("--plot", type=Path, help="draw the measured cases' core tracks and stress here (PNG)")
     args = ap.parse_args(argv)
     for d in args.dirs:
         if not d.is_dir():
@@ -105,6 +136,8 @@ def main(argv=None):
         print(f"glide_study: {name} left out: {why}", file=sys.stderr)
     if args.csv:
         write_csv(rows, args.csv)
+    if args.plot:
+        plot_tracks(rows, args.plot)
     return 0
 
 

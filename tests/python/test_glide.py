@@ -55,6 +55,19 @@ def test_stick_slip_and_speed():
     assert m["window_ratio_std"] > 0.2
 
 
+def test_stress_swing_per_period():
+    """A saw-tooth stress of the Peierls period (loading, then a drop when the core hops): its swing."""
+    g, x = track([1] * 40)
+    phase = (g / GP) % 1.0
+    sxy = 1e-5 + 2e-7 * phase                     # rises by 2e-7 over each period, drops at its end
+    m, _ = glide_measures(g, x, 0, NX, NY, B, sxy=sxy)
+    assert m["sxy_mean"] == pytest.approx(1.01e-5, rel=1e-3)
+    assert m["sxy_swing_mean"] == pytest.approx(2e-7, rel=0.05) and m["sxy_swing_max"] <= 2e-7
+    m, _ = glide_measures(g, x, 0, NX, NY, B, sxy=np.full(g.size, 3e-6))      # steady stress: no swing
+    assert m["sxy_swing_mean"] == 0.0 and m["sxy_mean"] == pytest.approx(3e-6)
+    assert "sxy_mean" not in glide_measures(g, x, 0, NX, NY, B)[0]
+
+
 def test_start_nan_and_refusals():
     g, x = track([5] * 10 + [1] * 40)
     m, _ = glide_measures(g, x, 10 * 25, NX, NY, B)      # from the first drop on: the fast start excluded
@@ -111,7 +124,8 @@ def test_glide_study_table_from_case_dirs(tmp_path):
     case("a0.93_mu0.5", "breakage", [1] * 40)
     case("a0.93_mu0.2", "glide", [1] * 40, core=False)
     out = tmp_path / "glide.csv"
-    assert main([str(tmp_path / "sweep"), "--csv", str(out)]) == 0
+    assert main([str(tmp_path / "sweep"), "--csv", str(out), "--plot", str(tmp_path / "tracks.png")]) == 0
+    assert (tmp_path / "tracks.png").read_bytes()[:4] == b"\x89PNG"
     rows = list(csv.DictReader(out.open()))
     assert [r["case"] for r in rows] == ["a0.93_mu0.1"]
     assert float(rows[0]["ratio"]) == pytest.approx(0.93e-3 / B, abs=0.03)   # b = alpha d
