@@ -104,6 +104,15 @@ def thermo_rows(output):
     return rows
 
 
+def empty_box_script(boundary, dimension, groups):
+    """An empty unit box with one atom type per group ({name: type}), the plugin loaded and the groups
+    defined: the start of a script whose next command must refuse the box."""
+    lines = ["units si", f"dimension {dimension}", "atom_style sphere", f"boundary {boundary}",
+             "region box block 0 1 0 1 -0.1 0.1", f"create_box {len(groups)} box", "plugin load ${plugin}"]
+    lines += [f"group {name} type {t}" for name, t in groups.items()]
+    return "\n".join(lines) + "\n"
+
+
 def expect_error(script, workdir, substrings, nprocs=1):
     """Run a script that must fail with a LAMMPS ERROR (exit status 1, not a signal) whose text
     contains every given substring. Returns the output."""

@@ -13,7 +13,7 @@ import pytest
 from analysis.core import find_core
 from analysis.dump import read_dump
 from analysis.series import read_series
-from lmp_helpers import expect_error, lattice_script, model_script, run_case, run_script, thermo_rows
+from lmp_helpers import empty_box_script, expect_error, lattice_script, model_script, run_case, run_script, thermo_rows
 
 NX, NY = 24, 10            # 245 particles; the relaxed core holds ~10 defect particles
 CASE = dict(Nx=NX, Ny=NY, alpha=0.93, mu=0.1, relax_steps=3000, out_every=500)
@@ -282,16 +282,5 @@ def test_bad_setup(tmp_path, case):
     ("f f p", 2, "Compute dislocation/core requires a periodic x boundary"),
 ])
 def test_bad_box(tmp_path, boundary, dimension, message):
-    script = f"""units si
-dimension {dimension}
-atom_style sphere
-boundary {boundary}
-region box block 0 1 0 1 -0.1 0.1
-create_box 3 box
-plugin load ${{plugin}}
-group bulk type 1
-group bottom type 2
-group top type 3
-compute core bulk dislocation/core coord bottom top
-"""
-    expect_error(script, tmp_path, [message])
+    script = empty_box_script(boundary, dimension, dict(bulk=1, bottom=2, top=3))
+    expect_error(script + "compute core bulk dislocation/core coord bottom top\n", tmp_path, [message])

@@ -8,7 +8,7 @@ signs of the compute's header comment:
 import numpy as np
 import pytest
 
-from lmp_helpers import expect_error, lattice_script, model_script, run_script, thermo_rows
+from lmp_helpers import empty_box_script, expect_error, lattice_script, model_script, run_script, thermo_rows
 
 NX, NY = 12, 10            # 125 particles
 D, E = 1.0e-3, 1.0e6
@@ -224,15 +224,5 @@ def test_bad_args(tmp_path, case):
     ("f f p", 2, "Compute stress/wall requires a periodic x boundary"),
 ])
 def test_bad_box(tmp_path, boundary, dimension, message):
-    script = f"""units si
-dimension {dimension}
-atom_style sphere
-boundary {boundary}
-region box block 0 1 0 1 -0.1 0.1
-create_box 2 box
-plugin load ${{plugin}}
-group bottom type 1
-group top type 2
-compute walls all stress/wall bottom top thickness {D}
-"""
-    expect_error(script, tmp_path, [message])
+    script = empty_box_script(boundary, dimension, dict(bottom=1, top=2))
+    expect_error(script + f"compute walls all stress/wall bottom top thickness {D}\n", tmp_path, [message])
