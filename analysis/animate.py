@@ -6,7 +6,7 @@ against gamma with a marker at the frame's strain. The same artists are updated 
 EllipseCollection: offsets and colours), not redrawn from scratch.
 
 CLI:  /usr/bin/python3 -m analysis.animate CASE_DIR [--out FILE] [--frames N] [--fps F] [--width PX]
-          [--format mp4|gif] [--quiet]
+          [--format mp4|gif] [--from-strain G] [--quiet]
 Defaults: CASE_DIR/shear.mp4, at most 200 frames evenly spread over shear.dump, 12 frames/s, 1280 px wide
 (height from the box: 840 px for the paper's 150 x 60 crystal); progress on stderr.
 """
@@ -58,8 +58,11 @@ def make_writer(fmt, fps):
     return animation.PillowWriter(fps=fps)
 
 
-def animate_case(case_dir, out=None, n_frames=200, fps=12, width_px=1280, fmt=None, progress=True):
-    """Render the shear run of case_dir; returns {'out', 'format', 'frames', 'seconds', 'size'}."""
+def animate_case(case_dir, out=None, n_frames=200, fps=12, width_px=1280, fmt=None, progress=True,
+                 from_strain=None):
+    """Render the shear run of case_dir; returns {'out', 'format', 'frames', 'seconds', 'size'}. from_strain:
+    only the frames at gamma >= from_strain (e.g. the part of a resumed run with dense snapshots), the
+    stress panel cut to them."""
     case = Path(case_dir)
     dump, csv = case / "shear.dump", case / "shear.csv"
     if not dump.exists() or not csv.exists():
@@ -80,9 +83,12 @@ def animate_case(case_dir, out=None, n_frames=200, fps=12, width_px=1280, fmt=No
         raise AnimationError(f"{csv}: fewer than two rows")
     g_series = np.asarray(series["gamma"], float)
     sxy, _ = wall_mean(series)
-    steps = pick_steps(frame_steps(dump), n_frames)
+    steps = frame_steps(dump)
+    if from_strain is not None:
+        steps = [s for s in steps if (gamma_at_step(s, series) or 0.0) >= from_strain]
+    steps = pick_steps(steps, n_frames)
     if not steps:
-        raise AnimationError(f"{dump}: no complete frame")
+        raise AnimationError(f"{dump}: no complete frame" + ("" if from_strain is None else f" at gamma >= {from_strain}"))
     frames = iter_dump_steps(dump, steps)
     first = next(frames)
 
@@ -98,7 +104,8 @@ def animate_case(case_dir, out=None, n_frames=200, fps=12, width_px=1280, fmt=No
     ax.set_xlabel("x (mm)", fontsize=8, labelpad=1)
     ax.tick_params(labelsize=7)
     sax = fig.add_axes([0.07, 0.38 / height_in, 0.91, (series_h - 0.1) / height_in])
-    sax.plot(g_series, sxy, color="k", lw=1.0)
+    shown = np.ones(g_series.size, bool) if from_strain is None else g_series >= from_strain
+    sax.plot(g_series[shown], sxy[shown], color="k", lw=1.0)
     sax.set_xlabel(r"shear strain $\gamma$", fontsize=8, labelpad=1)
     sax.set_ylabel(r"$\sigma_{xy}/E$", fontsize=8)
     sax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
@@ -106,6 +113,8 @@ def animate_case(case_dir, out=None, n_frames=200, fps=12, width_px=1280, fmt=No
     sax.grid(alpha=0.3)
     (dot,) = sax.plot([], [], "o", ms=7, color="tab:red", zorder=5)
     vline = sax.axvline(0.0, color="tab:red", lw=0.8, alpha=0.6)
+    if from_strain is not None:
+        sax.set_xlim(g_series[shown].min(), g_series[shown].max())
 
     params = case_params(case)
     label = (rf"$\alpha$ = {params[0]:g}, $\mu$ = {params[1]:g}" if params else case.name)
@@ -159,13 +168,14 @@ def main(argv=None):
     ap.add_argument("--fps", type=float, default=12.0)
     ap.add_argument("--width", type=int, default=1280, help="width in pixels (default 1280)")
     ap.add_argument("--format", choices=["mp4", "gif"], help="default: from --out, else mp4 if ffmpeg exists")
+    ap.add_argument("--from-strain", type=float, help="only the frames at shear strain >= this")
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     args = ap.parse_args(argv)
     if args.frames < 1:
         ap.error("--frames must be >= 1")
     try:
         info = animate_case(args.case, out=args.out, n_frames=args.frames, fps=args.fps, width_px=args.width,
-                            fmt=args.format, progress=not args.quiet)
+                            fmt=args.format, progress=not args.quiet, from_strain=args.from_strain)
     except AnimationError as exc:
         print(f"animate: {exc}", file=sys.stderr)
         return 1

@@ -126,6 +126,20 @@ def test_animation_gif(sweep, tmp_path):
     assert n["yellow"] > 100 and n["red"] > 5 and n["grey"] > 5, n
 
 
+def test_animation_from_strain(sweep, tmp_path):
+    """--from-strain keeps only the later frames; past the last frame it is refused with the reason."""
+    from analysis.dump import frame_steps
+    from analysis.series import gamma_at_step, read_series
+    case = sweep / "a0.93_mu0.1"
+    series = read_series(case / "shear.csv")
+    gammas = sorted(gamma_at_step(s, series) for s in frame_steps(case / "shear.dump"))
+    cut = 0.5 * (gammas[-2] + gammas[-1])
+    info = animate.animate_case(case, out=tmp_path / "late.gif", width_px=300, progress=False, from_strain=cut)
+    assert info["frames"] == 1
+    with pytest.raises(animate.AnimationError, match="no complete frame at gamma >="):
+        animate.animate_case(case, out=tmp_path / "none.gif", width_px=300, progress=False, from_strain=1.0)
+
+
 @pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg not installed (the GIF fallback is tested)")
 def test_animation_mp4_cli(sweep, tmp_path):
     case = sweep / "a0.97_mu0.3"
