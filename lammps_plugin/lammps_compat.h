@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    What differs between the LAMMPS versions the plugin builds against, in
    one place: 29 Sep 2021 (the last stable release with the old interfaces)
-   and the releases after the 2022 interface changes (4 Feb 2025, 4 Jul 2026).
+   and the releases after the 2022 interface changes (tested: 4 Feb 2025, 4 Jul 2026).
    DISLOCATION_LAMMPS_VERSION (YYYYMMDD) is set by CMakeLists.txt from the
    LAMMPS tree's src/version.h.
 ------------------------------------------------------------------------- */
@@ -31,6 +31,22 @@
 #define DISLOCATION_STOCK_GRANULAR_MODEL 1
 #else
 #define DISLOCATION_STOCK_GRANULAR_MODEL 0
+#endif
+
+#if DISLOCATION_STOCK_GRANULAR_MODEL
+#include "GRANULAR/granular_model.h"
+#include <type_traits>
+namespace LAMMPS_NS {
+namespace Compat {
+// 1 where stock's tangential sub-models have the synchronized-Verlet rework (a GranularModel member
+// synchronized_verlet: 4 Jul 2026, not 4 Feb 2025); with it Mindlin's Coulomb limit scales F_t by
+// fscrit / |F_t|, before it by fscrit * (1 / |F_t|). A feature test, not a date.
+template <class G, class = void> struct has_synchronized_verlet : std::false_type {};
+template <class G>
+struct has_synchronized_verlet<G, std::void_t<decltype(std::declval<G &>().synchronized_verlet)>> :
+    std::true_type {};
+}    // namespace Compat
+}    // namespace LAMMPS_NS
 #endif
 
 namespace LAMMPS_NS {

@@ -123,9 +123,28 @@ struct StockArithmetic2023 {
   }
 };
 
+// the 2023 rewrite before its synchronized-Verlet rework (tested: 4 Feb 2025): the Coulomb limit's ratio
+// as fscrit * (1 / |F_t|)
+struct StockArithmetic2025 : StockArithmetic2023 {
+  static inline void slide(double fscrit, double fs, double kinv, double damp, double vtr1, double vtr2,
+                           double &fs1, double &fs2, double &h0, double &h1)
+  {
+    const double ratio = fscrit * (1.0 / fs);
+    fs1 *= ratio;
+    fs2 *= ratio;
+    h0 = kinv * (fs1 + damp * vtr1);
+    h1 = kinv * (fs2 + damp * vtr2);
+  }
+};
+
 // the order of the version compiled against (lammps_compat.h)
-using StockArithmetic = std::conditional<DISLOCATION_STOCK_GRANULAR_MODEL, StockArithmetic2023,
-                                         StockArithmetic2021>::type;
+#if DISLOCATION_STOCK_GRANULAR_MODEL
+using StockArithmetic =
+    std::conditional<Compat::has_synchronized_verlet<Granular_NS::GranularModel>::value, StockArithmetic2023,
+                     StockArithmetic2025>::type;
+#else
+using StockArithmetic = StockArithmetic2021;
+#endif
 
 // read access to the per-atom fix data a restart file left in Modify (protected there)
 struct ModifyRestartInfo : public Modify {
@@ -697,7 +716,7 @@ PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
 {
   // stock sets its global cutoff only in settings(), which read_restart does not call (its cutoff after a
   // restart is then undefined, 0 in practice: no neighbors): "none", the radii decide, as after settings()
-  cutoff_global = -1.0;
+  PairGranular::settings(0, nullptr);
 }
 
 void PairGranularHMT::settings(int narg, char **arg)
@@ -720,15 +739,17 @@ void PairGranularHMT::init_style()
 {
   check_scene();
 
-  // stock names its history fix NEIGH_HISTORY_GRANULAR<n>, n = the pair's instance number in this
-  // process, and a restart's history is read back by a fix of the same ID only. After read_restart and
-  // "pair_style granular/hmt" the pair is another instance than the one that wrote the file: take the
-  // file's ID.
+  // 4 Jul 2026's stock names its history fix NEIGH_HISTORY_GRANULAR<n>, n = the pair's instance number in
+  // this process, and a restart's history is read back by a fix of the same ID only. After read_restart
+  // and "pair_style granular/hmt" the pair is another instance than the one that wrote the file: take the
+  // file's ID. 4 Feb 2025's ID is fixed: the file's history is checked only.
+  char **id_slot = history_id_slot(this, 0);
   if (fix_history == nullptr) {
-    const std::string id = restart_history(lmp, "^NEIGH_HISTORY_GRANULAR\\d+$", SIZE_HISTORY);
-    if (!id.empty()) {
-      delete[] id_history;
-      id_history = utils::strdup(id);
+    const std::string id = restart_history(
+        lmp, id_slot ? "^NEIGH_HISTORY_GRANULAR\\d+$" : "^NEIGH_HISTORY_GRANULAR$", SIZE_HISTORY);
+    if (id_slot && !id.empty()) {
+      delete[] *id_slot;
+      *id_slot = utils::strdup(id);
     }
   }
   PairGranular::init_style();

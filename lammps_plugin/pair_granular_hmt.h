@@ -68,6 +68,17 @@ class PairGranularHMT : public PairGranularHMTBase {
   void check_scene();
   template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void eval();
 
+#if DISLOCATION_STOCK_GRANULAR_MODEL
+  // stock's history fix ID: a member id_history (NEIGH_HISTORY_GRANULAR<n>, n the pair's instance) in
+  // 4 Jul 2026, the fixed NEIGH_HISTORY_GRANULAR in 4 Feb 2025. A feature test in this class's scope (the
+  // member is protected): the slot of the ID where stock has one, nullptr where it is fixed.
+  template <class P> static auto history_id_slot(P *pair, int) -> decltype(&pair->id_history)
+  {
+    return &pair->id_history;
+  }
+  template <class P> static char **history_id_slot(P *, long) { return nullptr; }
+#endif
+
 #if !DISLOCATION_STOCK_GRANULAR_MODEL
   // material parameters as given in pair_coeff (on the 2023+ versions: in stock's model)
   double youngs, restitution, poisson;
