@@ -22,9 +22,9 @@ rounded to 15 significant digits, because LAMMPS substitutes ${L} and ${H} (equa
 Mass: the plugin sets m = rho*pi*d^3/6 directly. read_data (atom_style sphere) instead takes a density
 and computes the mass, rmass = density * (c * r*r*r) with r = diameter/2, the sphere volume also in 2d
 (src/atom_vec_sphere.cpp, data_atom_post; only `set density/disc` uses the disc area pi*r^2). Its factor c
-is 4*pi/3 computed as 4.0*MY_PI/3.0 in LAMMPS 29 Sep 2021 ('volume-2021') and the constant MY_4PI3 in
-4 Jul 2026 ('volume'): one ulp apart. data_density() finds the data-file density, to the last bit, whose
-LAMMPS mass equals m exactly for the chosen convention ('volume', 'volume-2021' or 'area';
+is 4*pi/3 computed as 4.0*MY_PI/3.0 in LAMMPS 29 Sep 2021 and 4 Feb 2025 ('volume-computed') and the
+constant MY_4PI3 in 4 Jul 2026 ('volume'): one ulp apart. data_density() finds the data-file density, to the last bit, whose
+LAMMPS mass equals m exactly for the chosen convention ('volume', 'volume-computed' or 'area';
 release_convention() names the one of a release of scripts/lammps-releases).
 
 CLI:  /usr/bin/python3 -m analysis.generator --Nx 20 --Ny 10 --alpha 0.93 -o conf.data
@@ -124,18 +124,18 @@ def target_mass(d, rho):
 
 
 # 4*pi/3 as read_data's sphere mass evaluates it, per convention
-SPHERE_FACTOR = {"volume": 4.18879020478639098461, "volume-2021": 4.0 * math.pi / 3.0}
+SPHERE_FACTOR = {"volume": 4.18879020478639098461, "volume-computed": 4.0 * math.pi / 3.0}
 CONVENTIONS = (*SPHERE_FACTOR, "area")
 
 
 def release_convention(release):
     """The mass convention of the read_data of a LAMMPS release of scripts/lammps-releases."""
-    return "volume-2021" if release == "2021" else "volume"
+    return "volume-computed" if release in ("2021", "2025") else "volume"
 
 
 def lammps_mass(density, diameter, convention="volume"):
     """The mass LAMMPS's read_data gives a sphere-style atom (same floating-point steps):
-    volume, volume-2021: density * (c * r*r*r) with c = SPHERE_FACTOR[convention]; area: density * (pi * r*r);
+    volume, volume-computed: density * (c * r*r*r) with c = SPHERE_FACTOR[convention]; area: density * (pi * r*r);
     r = 0.5*diameter."""
     r = 0.5 * diameter
     if convention in SPHERE_FACTOR:
@@ -192,7 +192,7 @@ def main(argv=None):
     ap.add_argument("--types", type=int, nargs=3, default=TYPES, metavar=("BULK", "BOTTOM", "TOP"))
     ap.add_argument("--mass-convention", choices=CONVENTIONS, default="volume",
                     help="how the LAMMPS reading the file turns density into mass (4Jul2026: volume, "
-                         "29Sep2021: volume-2021)")
+                         "29Sep2021 and 4Feb2025: volume-computed)")
     ap.add_argument("-o", "--output", required=True)
     args = ap.parse_args(argv)
     try:

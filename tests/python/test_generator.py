@@ -109,14 +109,15 @@ def run_pair(tmp, nx, ny, alpha, dislocation=True, relax_steps=None, out_every=1
 
 def test_density_gives_the_exact_mass():
     m = target_mass(D, RHO)
-    for convention in ("volume", "volume-2021", "area"):
+    for convention in ("volume", "volume-computed", "area"):
         dens = data_density(D, RHO, convention)
         assert lammps_mass(dens, D, convention) == m, convention
         assert float(repr(dens)) == dens
     # why the search is needed: with 29 Sep 2021's factor the plain density is one ulp off
-    assert lammps_mass(RHO, D, "volume-2021") != m
-    assert lammps_mass(1.0, D, "volume") != lammps_mass(1.0, D, "volume-2021")
-    assert release_convention("2021") == "volume-2021" and release_convention("2026") == "volume"
+    assert lammps_mass(RHO, D, "volume-computed") != m
+    assert lammps_mass(1.0, D, "volume") != lammps_mass(1.0, D, "volume-computed")
+    assert release_convention("2021") == release_convention("2025") == "volume-computed"
+    assert release_convention("2026") == "volume"
 
 
 @pytest.mark.parametrize("nx,ny,dislocation", [(20, 10, True), (7, 6, True), (7, 6, False), (2, 4, True)])
