@@ -45,8 +45,8 @@ list(FIND _months "${CMAKE_MATCH_2}" _month)
 math(EXPR LAMMPS_VERSION_NUMBER "${CMAKE_MATCH_3} * 10000 + (${_month} + 1) * 100 + ${CMAKE_MATCH_1}")
 message(STATUS "LAMMPS version of ${LAMMPS_SOURCE_DIR}: ${LAMMPS_VERSION_NUMBER}")
 if(LAMMPS_VERSION_NUMBER GREATER 20211231 AND LAMMPS_VERSION_NUMBER LESS 20250204)
-  message(WARNING "LAMMPS ${LAMMPS_VERSION_NUMBER} is untested: the plugin is tested with 29 Sep 2021 and "
-                  "4 Jul 2026, and some of the interfaces in lammps_compat.h changed between 2022 and 2025")
+  message(WARNING "LAMMPS ${LAMMPS_VERSION_NUMBER} is untested: the plugin is tested with 29 Sep 2021, "
+                  "4 Feb 2025 and 4 Jul 2026, and some of the interfaces in lammps_compat.h changed between 2022 and 2025")
 endif()
 string(TOUPPER "${LAMMPS_SIZES}" _sizes)
 if(NOT _sizes MATCHES "^(SMALLBIG|BIGBIG|SMALLSMALL)$")
