@@ -3,6 +3,7 @@ glide/breakage classifier on synthetic series, psi6, and the mu_c bisection with
 import csv
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -120,56 +121,69 @@ def test_kill_mid_case_then_resume(tmp_path):
     out = tmp_path / "sweep"
     args = ["run", "--preset", "tiny", "--out", str(out), "--mus", "0.1", "0.3", "--set", "rate=0.1",
             "--no-progress", "--keep-restarts"]
-    proc = subprocess.Popen([sys.executable, "-m", "analysis.sweep", *args], cwd=str(ROOT), env=env(),
-                            start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    t0 = time.time()
-    victim = None
 
-    def complete_restart(cdir):
-        """A shear restart of cdir followed by a later series row (so the restart was written whole)."""
-        steps = [int(p.name.split(".")[1]) for p in cdir.glob("shear.*.restart")]
-        if not steps:
-            return False
-        try:
-            rows = (cdir / "shear.csv").read_text().splitlines()
-            last = int(rows[-2].split(",")[0]) if len(rows) > 2 else -1   # the last line may be partial
-        except (OSError, ValueError, IndexError):
-            return False
-        return last > max(steps)
-    while time.time() - t0 < 300 and victim is None and proc.poll() is None:   # 300 s: the cores may be shared
-        for cdir in sorted(out.glob("a*_mu*")):
-            if (cdir / "done.json").exists():
-                continue
-            if complete_restart(cdir) and any((c / "done.json").exists() for c in out.glob("a*_mu*")):
-                victim = cdir
-                break
-        time.sleep(0.02)
-    assert victim is not None, ("no case got past a shear restart with another finished within 300 s "
-                                f"(sweep exit status {proc.poll()})")
-    # the deck itself writes done.json, so the LAMMPS ranks go first: a rank outliving the runner could
-    # otherwise finish the victim. Open MPI puts its ranks in their own process group: found by pid.
-    work = out / ".sweep"
-    for pid in _lmp_pids_in(work):
-        try:
-            os.kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    for _ in range(50):
-        pids = _lmp_pids_in(work)
-        if not pids:
-            break
-        for pid in pids:
+    def start_and_kill():
+        """Start the sweep, kill it (ranks first) once a case is past a complete shear restart and another
+        has finished; returns (victim, had_restart)."""
+        proc = subprocess.Popen([sys.executable, "-m", "analysis.sweep", *args], cwd=str(ROOT), env=env(),
+                                start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        t0 = time.time()
+        victim = None
+
+        def complete_restart(cdir):
+            """A shear restart of cdir followed by a later series row (so the restart was written whole)."""
+            steps = [int(p.name.split(".")[1]) for p in cdir.glob("shear.*.restart")]
+            if not steps:
+                return False
+            try:
+                rows = (cdir / "shear.csv").read_text().splitlines()
+                last = int(rows[-2].split(",")[0]) if len(rows) > 2 else -1   # the last line may be partial
+            except (OSError, ValueError, IndexError):
+                return False
+            return last > max(steps)
+        while time.time() - t0 < 300 and victim is None and proc.poll() is None:   # 300 s: the cores may be shared
+            for cdir in sorted(out.glob("a*_mu*")):
+                if (cdir / "done.json").exists():
+                    continue
+                if complete_restart(cdir) and any((c / "done.json").exists() for c in out.glob("a*_mu*")):
+                    victim = cdir
+                    break
+            time.sleep(0.02)
+        assert victim is not None, ("no case got past a shear restart with another finished within 300 s "
+                                    f"(sweep exit status {proc.poll()})")
+        # the deck itself writes done.json, so the LAMMPS ranks go first: a rank outliving the runner could
+        # otherwise finish the victim. Open MPI puts its ranks in their own process group: found by pid.
+        work = out / ".sweep"
+        for pid in _lmp_pids_in(work):
             try:
                 os.kill(pid, signal.SIGKILL)
             except ProcessLookupError:
                 pass
-        time.sleep(0.1)
-    assert not _lmp_pids_in(work)
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+        for _ in range(50):
+            pids = _lmp_pids_in(work)
+            if not pids:
+                break
+            for pid in pids:
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+            time.sleep(0.1)
+        assert not _lmp_pids_in(work)
 
-    had_restart = {c.name for c in out.glob("a*_mu*")
-                   if not (c / "done.json").exists() and list(c.glob("shear.*.restart"))}
+        had_restart = {c.name for c in out.glob("a*_mu*")
+                       if not (c / "done.json").exists() and list(c.glob("shear.*.restart"))}
+        return victim, had_restart
+
+    # the victim may still finish between its choice and the kill (the deck writes done.json itself): then
+    # nothing was interrupted, and the scenario is run again from a fresh sweep directory
+    for attempt in range(3):
+        victim, had_restart = start_and_kill()
+        if not (victim / "done.json").exists() or attempt == 2:
+            break
+        shutil.rmtree(out)
     assert victim.name in had_restart, "the killed case had no restart file"
     finished = {c.name: (c / "done.json").stat().st_mtime_ns for c in out.glob("a*_mu*") if (c / "done.json").exists()}
     unfinished = [c.name for c in out.glob("a*_mu*") if not (c / "done.json").exists()]
