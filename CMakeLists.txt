@@ -63,6 +63,7 @@ add_library(dislocationplugin MODULE
   lammps_plugin/dislocation_plugin.cpp
   lammps_plugin/fix_dislocation_lattice.cpp
   lammps_plugin/fix_stress_wall_store.cpp
+  lammps_plugin/fix_nve_sphere_2d.cpp
   lammps_plugin/compute_coord_mean.cpp
   lammps_plugin/compute_dislocation_core.cpp
   lammps_plugin/compute_stress_wall.cpp
