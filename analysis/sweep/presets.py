@@ -14,7 +14,14 @@ DEFAULT_ALPHAS = (0.91, 0.93, 0.95, 0.97, 0.99)
 # that plateau and its crossover; 0.05 ... 0.3 resolve the linear regime and the glide-breakage transition
 # (mu_c ~ 0.1-0.3 in the paper's Fig. 2); 0.5 and 1 the breakage side; 0.15 is one of Fig. 3's values.
 DEFAULT_MUS = (0.0, 1e-4, 1e-3, 3e-3, 0.01, 0.03, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0)
-SMALL_MU_RATE = 1e-3    # 1/s, the 'paper' preset's rate at mu <= 0.01: the paper's own (docs/reproduction.md)
+# The 'paper' preset's rates below mu = 0.03 [1/s] (docs/reproduction.md, "Rate convergence"): the paper's own
+# 1e-3 where no faster rate stays within 2 % of it (mu = 0 and 1e-3; 3e-3 untested, kept there), 3e-3 at
+# mu = 0.01 (within 0.2 % of 1e-3 at every alpha)
+SMALL_MU_RATE = 1e-3
+CROSSOVER_RATE = 3e-3
+# strain sheared after the first drop at mu >= 0.03, for the glide/breakage classifier: 0.03 gives the class
+# of 0.05 on all 75 finished paper-size cases, 0.02 changes two near mu_c (analysis.window_study, docs/accuracy-vs-cost.md)
+CLASSIFY_WINDOW = 0.03
 
 
 # ---- presets ------------------------------------------------------------------------------------------
@@ -58,21 +65,23 @@ PRESETS = {
     # the paper's study at the paper's size (issue #11, docs/reproduction.md): inputs/in.fast.lmp (pair
     # granular/hmt, relaxation until converged, smooth shear start, Peierls-resolved sampling, first-drop stop
     # rule), with the rate per regime (docs/reproduction.md, "Rate convergence"):
-    #   mu >= 0.03: the fast deck's rate (dislocation speed 0.52 m/s, 0.0706/s), 0.05 strain after the first drop
-    #     for the glide/breakage classifier, snapshots every 0.01;
-    #   mu <= 0.01 (the Peierls and crossover regime): SMALL_MU_RATE, 4 Peierls periods after the first drop,
-    #     capped at strain 0.02 (first drops come by 0.006; at alpha = 0.99 there may be none above the floor).
+    #   mu >= 0.03: the fast deck's rate (dislocation speed 0.52 m/s, 0.0706/s), CLASSIFY_WINDOW strain after
+    #     the first drop for the glide/breakage classifier, snapshots every 0.01;
+    #   mu <= 0.01 (the Peierls and crossover regime): SMALL_MU_RATE (CROSSOVER_RATE at mu = 0.01), 4 Peierls
+    #     periods after the first drop, capped at strain 0.02 (first drops come by 0.006; at alpha = 0.99 there
+    #     may be none above the floor).
     # Control crystals (no dislocation, no Peierls regime) always use the fast rate.
     "paper": dict(
         deck=lambda: DECK_FAST,
-        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, post_yield=0.05,
+        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, post_yield=CLASSIFY_WINDOW,
                        snap_strain=0.01, restart_every=20000),
-        regimes=((0.01, dict(rate=SMALL_MU_RATE, post_yield=5e-4, strain=0.02, snap_strain=1, restart_every=100000)),),
+        regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=0.02, snap_strain=1, restart_every=100000))
+                      for mu_max, rate in ((3e-3, SMALL_MU_RATE), (0.01, CROSSOVER_RATE))),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         # `analysis.sweep study`: control crystals (no dislocation) and mu_c bisected to +-0.01 (issue #11)
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
         about="Nx=150, Ny=60 (9030 particles), the fast protocol (inputs/in.fast.lmp) with the rate set per "
-              f"regime (mu <= 0.01: {SMALL_MU_RATE}/s), shear until after the first drop",
+              f"regime (mu <= 3e-3: {SMALL_MU_RATE}/s, mu = 0.01: {CROSSOVER_RATE}/s), shear until after the first drop",
     ),
     # the paper's literal protocol (deck defaults); for clusters
     "paper-literal": dict(

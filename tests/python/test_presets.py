@@ -1,18 +1,20 @@
-"""The 'paper' preset's regimes: the paper's rate where the Peierls barrier sets the first drop (mu <= 0.01),
-the fast deck's own rate elsewhere and for the control crystals, and overrides above both."""
-from analysis.sweep.presets import SMALL_MU_RATE, grid_cases, make_case
+"""The 'paper' preset's regimes: the paper's rate where the Peierls barrier sets the first drop (mu <= 3e-3),
+3e-3 1/s in the crossover (mu = 0.01), the fast deck's own rate elsewhere and for the control crystals, and
+overrides above all."""
+from analysis.sweep.presets import CLASSIFY_WINDOW, CROSSOVER_RATE, SMALL_MU_RATE, grid_cases, make_case
 
 
 def test_small_mu_cases_run_at_the_paper_rate(tmp_path):
     cases = {c["name"]: c["variables"] for c in grid_cases(tmp_path, "paper")}
     assert len(cases) == 65
-    assert SMALL_MU_RATE == 1e-3
+    assert (SMALL_MU_RATE, CROSSOVER_RATE, CLASSIFY_WINDOW) == (1e-3, 3e-3, 0.03)
     for name, v in cases.items():
         mu = float(v["mu"])
         if mu <= 0.01:
-            assert v["rate"] == "0.001" and v["post_yield"] == "0.0005" and v["strain"] == "0.02", name
+            assert v["rate"] == ("0.003" if mu == 0.01 else "0.001"), name
+            assert v["post_yield"] == "0.0005" and v["strain"] == "0.02", name
         else:
-            assert "rate" not in v and v["post_yield"] == "0.05", name   # in.fast.lmp's v_core rate
+            assert "rate" not in v and v["post_yield"] == "0.03", name   # in.fast.lmp's v_core rate
         assert v["Nx"] == "150" and v["Ny"] == "60"
 
 

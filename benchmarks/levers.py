@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""Benchmark: the per-step levers of issue #15, one at a time and cumulatively, on the paper-size crystal.
+
+    /usr/bin/python3 benchmarks/levers.py [--steps 3000] [--nprocs 1 2] [--repeat 2] [--outdir DIR]
+
+One paper-size case (Nx = 150, Ny = 60, alpha 0.93, mu 0.1) is relaxed by the fast deck (--pre-steps) and
+its final.restart sheared by the fast deck's own shear phase settings (rate 0.0706 1/s, a series row and
+the deck's guards every 8 steps: 25 rows per Peierls period) for --steps steps in each configuration:
+
+  stock       pair granular, fix nve/sphere + fix enforce2d, LAMMPS's default thermo computes present
+  +hmt        pair granular/hmt (bitwise stock's forces, docs/pair_granular_hmt.md)
+  +no-pe      uncompute thermo_pe and thermo_press (otherwise every fix print / fix halt step schedules
+              them and the pair tallies energy and virial there)
+  +inplane    fix nve/sphere/2d instead of nve/sphere + enforce2d (bitwise the same motion)
+
+Every configuration's series (fix print, 10 digits) must equal stock's: the levers are exact, and the
+benchmark stops if one is not. Reported: the loop time per step (best of --repeat), its Pair and Modify
+parts, and the speed-up over stock and over the previous line. Results: OUT/levers.md, OUT/levers.json.
+"""
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis.lammps_log import runs  # noqa: E402
+from analysis.lammps_run import ROOT, run_case, run_script  # noqa: E402
+
+OUT_EVERY = 8          # the fast deck's sampling at the paper's size (25 rows per Peierls period)
+RATE = 0.0706          # the fast deck's rate at the paper's size [1/s]
+MATERIAL = dict(E=1.0e6, e=0.6, nu=0.45, mu=0.1, d=1.0e-3)
+
+PAIRS = {
+    "granular": "pair_style granular\n"
+                "pair_coeff * * hertz/material ${E} ${e} ${nu} tangential mindlin NULL 1.0 ${mu} damping tsuji\n",
+    "granular/hmt": "pair_style granular/hmt\npair_coeff * * ${E} ${e} ${nu} ${mu}\n",
+}
+INTEGRATORS = {
+    "stock": "fix move_bulk bulk nve/sphere\nfix plane all enforce2d\n",
+    "inplane": "fix move_bulk bulk nve/sphere/2d\n",
+}
+HEAD = """plugin load ${plugin}
+read_restart ${restart}
+comm_modify vel yes
+timestep 8.9e-6
+neighbor 1.0e-4 bin
+neigh_modify delay 0 every 1 check yes
+"""
+OBSERVABLES = """compute walls all stress/wall bottom top thickness ${d} modulus ${E}
+compute coord bulk coord/mean
+compute ke_t all ke
+compute ke_r all erotate/sphere
+variable ke equal c_ke_t+c_ke_r
+variable natoms_now equal atoms
+variable natoms_start equal $(atoms)
+fix halt_on_lost_atoms all halt ${out} v_natoms_now < ${natoms_start} error hard message yes
+variable not_finite equal "(v_ke != v_ke) || (c_walls[1] != c_walls[1])"
+fix halt_on_nan all halt ${out} v_not_finite > 0.5 error hard message yes
+fix halt_on_ke all halt ${out} v_ke > 1.0e3 error hard message yes
+thermo 5000
+thermo_style custom step c_walls[1] c_walls[2] c_coord v_ke
+fix series all print ${out} "$(step),$(c_walls[1]:%.10g),$(c_walls[2]:%.10g),$(c_walls[3]:%.10g),$(c_walls[4]:%.10g),$(c_coord:%.10g),$(v_ke:%.10g)" file series.csv screen no
+"""
+NO_PE = "uncompute thermo_pe\nuncompute thermo_press\n"
+TAIL = """variable vw equal $(v_rate*ly)
+velocity top set ${vw} 0.0 0.0
+fix shear_top top move linear ${vw} 0.0 0.0
+run ${steps}
+"""
+# (name, pair, integrator, keep thermo pe/press), cumulative
+CONFIGS = (("stock", "granular", "stock", True), ("+hmt", "granular/hmt", "stock", True),
+           ("+no-pe", "granular/hmt", "stock", False), ("+inplane", "granular/hmt", "inplane", False))
+
+
+def measure(name, pair, integrator, keep_pe, nprocs, args, restart, rep):
+    wd = Path(args.outdir) / f"np{nprocs}_{name.strip('+')}_{rep}"
+    text = HEAD + PAIRS[pair] + OBSERVABLES + ("" if keep_pe else NO_PE) + INTEGRATORS[integrator] + TAIL
+    run_script(text, wd, nprocs=nprocs, variables=dict(restart=restart, steps=args.steps, out=OUT_EVERY,
+                                                        rate=RATE, **MATERIAL))
+    last = runs((wd / "log.lammps").read_text())[-1]
+    return dict(name=name, nprocs=nprocs, loop_s=last.loop_s, steps=last.steps,
+                pair_s=last.sections["Pair"]["avg"], modify_s=last.sections["Modify"]["avg"],
+                series=(wd / "series.csv").read_text())
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--pre-steps", type=int, default=20000)
+    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--nprocs", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--repeat", type=int, default=2, help="runs per configuration; the fastest is reported")
+    ap.add_argument("--outdir", default=str(ROOT / "runs" / "levers"))
+    args = ap.parse_args(argv)
+    out = Path(args.outdir).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    args.outdir = str(out)
+    pre = out / "pre"
+    run_case(pre, Nx=150, Ny=60, relax_steps=args.pre_steps, strain=1e-9, out_every=1000, snap_strain=1.0,
+             alpha=0.93, mu=0.1, pair="granular")
+    restart = str(pre / "final.restart")
+    rows = []
+    for n in args.nprocs:
+        stock_series = None
+        for name, pair, integ, keep in CONFIGS:
+            best = min((measure(name, pair, integ, keep, n, args, restart, r) for r in range(args.repeat)),
+                       key=lambda r: r["loop_s"])
+            if stock_series is None:
+                stock_series = best["series"]
+            elif best["series"] != stock_series:
+                raise SystemExit(f"np{n} {name}: its series differs from stock's (the lever is not exact)")
+            best.pop("series")
+            rows.append(best)
+            print(f"[levers] np{n} {name}: {1e3 * best['loop_s'] / best['steps']:.3f} ms/step "
+                  f"(Pair {1e3 * best['pair_s'] / best['steps']:.3f}, Modify {1e3 * best['modify_s'] / best['steps']:.3f})",
+                  flush=True)
+    md = ["| ranks | configuration (cumulative) | ms/step | Pair ms/step | Modify ms/step | speed-up vs stock | "
+          "vs previous line | series equal to stock's |", "|---|---|---|---|---|---|---|---|"]
+    for n in args.nprocs:
+        mine = [r for r in rows if r["nprocs"] == n]
+        for k, r in enumerate(mine):
+            per = r["loop_s"] / r["steps"]
+            prev = mine[k - 1]["loop_s"] / mine[k - 1]["steps"] if k else per
+            base = mine[0]["loop_s"] / mine[0]["steps"]
+            md.append(f"| {n} | {r['name']} | {1e3 * per:.3f} | {1e3 * r['pair_s'] / r['steps']:.3f} | "
+                      f"{1e3 * r['modify_s'] / r['steps']:.3f} | {base / per:.2f}x | {prev / per:.2f}x | yes |")
+    text = "\n".join(md) + "\n"
+    (out / "levers.md").write_text(text)
+    (out / "levers.json").write_text(json.dumps(dict(date=time.strftime("%Y-%m-%d %H:%M:%S"), steps=args.steps,
+                                                     rows=rows), indent=1))
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
