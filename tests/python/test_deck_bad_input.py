@@ -45,6 +45,8 @@ BAD = [
     ("restart_every", "-1", "deck variable restart_every = -1 must be an integer >= 0"),
     ("relax_tol_ke", "0", "deck variable relax_tol_ke = 0 must be > 0"),
     ("relax_tol_sxy", "-1", "deck variable relax_tol_sxy = -1 must be > 0"),
+    ("relax_damp", "-1", "deck variable relax_damp = -1 must be >= 0 (a drag rate in 1/s)"),
+    ("relax_damp", "fast", "Expected floating point parameter instead of 'fast'", "relax_damp_must_be_a_number"),
     ("damping", "bogus", "deck variable damping = bogus must be paper or restitution"),
     ("dislocation", "maybe", "deck variable dislocation = maybe must be yes or no"),
     ("resume", "perhaps", "deck variable resume = perhaps must be yes, no or relaxed"),
@@ -72,6 +74,7 @@ BAD = [
     ("rho", "0", "deck variable rho = 0 must be > 0"),
     ("plugin", "/nonexistent/plugin.so", "/nonexistent/plugin.so"),
     ("pair", "hertz", "deck variable pair = hertz must be granular or granular/hmt"),
+    ("integrator", "verlet", "deck variable integrator = verlet must be stock or inplane"),
 ]
 
 

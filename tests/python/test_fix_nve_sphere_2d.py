@@ -1,7 +1,7 @@
 """fix nve/sphere/2d moves a 2d granular crystal bitwise as fix nve/sphere + fix enforce2d do (positions,
 velocities, spins and forces after 3000 steps of relaxation and shear, friction on, 1 and 2 ranks, sphere
 and disc inertia), the decks' `integrator inplane` gives the same series as `integrator stock`, and bad
-input is refused with a message naming the problem."""
+input is refused with a message naming the problem (the deck's `integrator` check: test_deck_bad_input)."""
 import pytest
 
 from lmp_helpers import expect_error, lattice_script, model_script, read_dump, run_case, run_script
@@ -86,8 +86,3 @@ def test_refuses_unknown_keyword(tmp_path):
     script = lattice_script(NX, NY, ALPHA) + model_script(mu=0.3) + "fix move_bulk bulk nve/sphere/2d dipole\n"
     expect_error(script, tmp_path, ["unknown keyword dipole"])
 
-
-def test_deck_refuses_unknown_integrator(tmp_path):
-    proc = run_case(tmp_path, Nx=12, Ny=8, integrator="verlet", check=False, timeout=120)
-    assert proc.returncode == 1
-    assert "integrator = verlet must be stock or inplane" in proc.stdout + proc.stderr
