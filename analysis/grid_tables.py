@@ -1,0 +1,90 @@
+"""The (alpha, mu) grid of a sweep's results.csv as markdown tables, one per quantity: mu down, alpha across,
+the grid cases only (dislocation yes, mu on the preset's grid; bisection and control rows left out).
+
+    python3 -m analysis.grid_tables runs/paper_study/results.csv [--mus 0 1e-4 ...] > tables.md
+
+Cells: the class letter with D_Z per column; sigma*_xy/E (in brackets sigma_xy,max/E where there is no first
+drop); sigma*_yy/E; their ratio; gamma*; the drop over E and over the noise; the wall time per case and its
+relaxation + shear steps. Numbers to 3 significant digits, '–' where the quantity is undefined.
+"""
+import argparse
+import sys
+
+from .sweep.presets import DEFAULT_ALPHAS, DEFAULT_MUS
+from .sweep.results import read_results
+
+CLASS_LETTER = {"glide": "G", "breakage": "B", "no-yield": "N"}
+
+
+def _g(v, digits=3):
+    return "–" if v is None else format(v, f".{digits}g")
+
+
+def _class(r):
+    return f"{CLASS_LETTER.get(r.get('class'), '?')} {r['dZ_per_column']:.2f}" if r.get("dZ_per_column") is not None \
+        else CLASS_LETTER.get(r.get("class"), "?")
+
+
+def _sxy(r):
+    if r.get("sigma_xy_star_over_E") is not None:
+        return _g(r["sigma_xy_star_over_E"])
+    return f"({_g(r.get('sigma_xy_max_over_E'))})"
+
+
+def _drop(r):
+    return f"{_g(r.get('drop_over_E'), 2)} / {_g(r.get('drop_over_noise'), 2)}"
+
+
+def _cost(r):
+    steps = int((r.get("relax_steps") or 0) + (r.get("shear_steps") or 0))
+    return f"{_g(r.get('wall_time_s'))} / {steps}"
+
+
+TABLES = (
+    ("class (G glide, B breakage, N no first drop) and D_Z per column", _class),
+    ("σ*_xy/E (first drop; in brackets the largest σ_xy/E when there is none)", _sxy),
+    ("σ*_yy/E", lambda r: _g(r.get("sigma_yy_star_over_E"))),
+    ("σ*_xy/σ*_yy", lambda r: _g(r.get("ratio"))),
+    ("γ*", lambda r: _g(r.get("gamma_star"))),
+    ("drop at the first drop / E, and drop / noise", _drop),
+    ("wall time per case [s] and relaxation + shear steps", _cost),
+)
+
+
+def grid_rows(rows, alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS):
+    """{(alpha, mu): row} of the grid cases of a results.csv (dislocation yes, alpha and mu on the grid)."""
+    grid = {}
+    for r in rows:
+        if r.get("dislocation", "yes") != "yes":
+            continue
+        a, m = float(r["alpha"]), float(r["mu"])
+        if any(abs(a - x) < 1e-12 for x in alphas) and any(abs(m - x) < 1e-12 for x in mus):
+            grid[(min(alphas, key=lambda x: abs(x - a)), min(mus, key=lambda x: abs(x - m)))] = r
+    return grid
+
+
+def pivot(grid, cell, alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS):
+    lines = ["| μ | " + " | ".join(f"α = {a:g}" for a in alphas) + " |", "|---|" + "---|" * len(alphas)]
+    for m in mus:
+        lines.append(f"| {m:g} | " + " | ".join(cell(grid[(a, m)]) if (a, m) in grid else "" for a in alphas) + " |")
+    return "\n".join(lines)
+
+
+def grid_tables(rows, alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS):
+    grid = grid_rows(rows, alphas, mus)
+    return "\n\n".join(f"**{title}**\n\n{pivot(grid, cell, alphas, mus)}" for title, cell in TABLES) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python3 -m analysis.grid_tables", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("csv")
+    ap.add_argument("--alphas", nargs="+", type=float, default=list(DEFAULT_ALPHAS))
+    ap.add_argument("--mus", nargs="+", type=float, default=list(DEFAULT_MUS))
+    args = ap.parse_args(argv)
+    sys.stdout.write(grid_tables(read_results(args.csv), tuple(args.alphas), tuple(args.mus)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,25 @@
+"""analysis.grid_tables: the grid cases of a results.csv pivoted mu down, alpha across; bisection and
+control rows left out; a case without a first drop shows its largest stress in brackets."""
+from analysis.grid_tables import grid_rows, grid_tables
+
+
+def row(alpha, mu, cls="glide", sxy=1e-3, dislocation="yes", **kw):
+    r = dict(alpha=alpha, mu=mu, dislocation=dislocation, **{"class": cls}, sigma_xy_star_over_E=sxy,
+             sigma_xy_max_over_E=2e-3, sigma_yy_star_over_E=1e-2, ratio=0.1, gamma_star=0.02, dZ_per_column=0.04,
+             drop_over_E=1e-6, drop_over_noise=300.0, wall_time_s=61.0, relax_steps=10000.0, shear_steps=50000.0)
+    r.update(kw)
+    return r
+
+
+def test_pivot():
+    rows = [row(0.93, 0.1), row(0.97, 0.1, cls="breakage", dZ_per_column=1.5), row(0.93, 0.0, cls="no-yield", sxy=None),
+            row(0.93, 0.116667, cls="breakage"), row(0.93, 0.1, dislocation="no", cls="breakage")]
+    grid = grid_rows(rows, alphas=(0.93, 0.97), mus=(0.0, 0.1))
+    assert set(grid) == {(0.93, 0.1), (0.97, 0.1), (0.93, 0.0)}
+    text = grid_tables(rows, alphas=(0.93, 0.97), mus=(0.0, 0.1))
+    assert "| μ | α = 0.93 | α = 0.97 |" in text
+    assert "| 0.1 | G 0.04 | B 1.50 |" in text
+    assert "| 0 | N 0.04 |  |" in text
+    assert "| 0 | (0.002) |  |" in text           # no first drop: the largest sigma_xy
+    assert "| 0.1 | 61 / 60000 | 61 / 60000 |" in text
+    assert "1e-06 / 3e+02" in text
