@@ -15,7 +15,12 @@ the deck's guards every 8 steps: 25 rows per Peierls period) for --steps steps i
 
 Every configuration's series (fix print, 10 digits) must equal stock's: the levers are exact, and the
 benchmark stops if one is not. Reported: the loop time per step (best of --repeat), its Pair and Modify
-parts, and the speed-up over stock and over the previous line. Results: OUT/levers.md, OUT/levers.json.
+parts, and the speed-up over stock and over the previous line.
+
+--scaling adds strong scaling (the paper-size crystal on 1, 2 and 4 ranks) and weak scaling (Nx = 75, 150,
+300 at Ny = 60 on 1, 2, 4 ranks) with all levers on, the same shear segment, and the LAMMPS timer sections
+per step. This machine has 2 cores: 4 ranks are oversubscribed and labelled so.
+Results: OUT/levers.md, OUT/levers.json.
 """
 import argparse
 import json
@@ -73,15 +78,54 @@ CONFIGS = (("stock", "granular", "stock", True), ("+hmt", "granular/hmt", "stock
            ("+no-pe", "granular/hmt", "stock", False), ("+inplane", "granular/hmt", "inplane", False))
 
 
+SECTIONS = ("Pair", "Neigh", "Comm", "Modify", "Output", "Other")
+
+
 def measure(name, pair, integrator, keep_pe, nprocs, args, restart, rep):
     wd = Path(args.outdir) / f"np{nprocs}_{name.strip('+')}_{rep}"
     text = HEAD + PAIRS[pair] + OBSERVABLES + ("" if keep_pe else NO_PE) + INTEGRATORS[integrator] + TAIL
     run_script(text, wd, nprocs=nprocs, variables=dict(restart=restart, steps=args.steps, out=OUT_EVERY,
                                                         rate=RATE, **MATERIAL))
     last = runs((wd / "log.lammps").read_text())[-1]
-    return dict(name=name, nprocs=nprocs, loop_s=last.loop_s, steps=last.steps,
+    return dict(name=name, nprocs=nprocs, loop_s=last.loop_s, steps=last.steps, atoms=last.atoms,
                 pair_s=last.sections["Pair"]["avg"], modify_s=last.sections["Modify"]["avg"],
+                sections={k: last.sections[k]["avg"] for k in SECTIONS if k in last.sections},
                 series=(wd / "series.csv").read_text())
+
+
+def relaxed_restart(out, nx, steps, pair):
+    """final.restart of a deck run of nx x 60 particles relaxed for `steps` steps."""
+    pre = out / f"pre_nx{nx}_{pair.replace('/', '_')}"
+    if not (pre / "final.restart").exists():
+        run_case(pre, Nx=nx, Ny=60, relax_steps=steps, strain=1e-9, out_every=1000, snap_strain=1.0,
+                 alpha=0.93, mu=0.1, pair=pair)
+    return str(pre / "final.restart")
+
+
+def scaling(args, out):
+    """Strong (Nx = 150 on 1, 2, 4 ranks) and weak (Nx = 75 x ranks) scaling, all levers on: markdown lines."""
+    rows = []
+    for kind, nx, n in (("strong", 150, 1), ("strong", 150, 2), ("strong", 150, 4),
+                        ("weak", 75, 1), ("weak", 150, 2), ("weak", 300, 4)):
+        restart = relaxed_restart(out, nx, args.pre_steps, "granular/hmt")
+        best = min((measure(f"{kind}_nx{nx}", "granular/hmt", "inplane", False, n, args, restart, r)
+                    for r in range(args.repeat)), key=lambda r: r["loop_s"])
+        best.update(kind=kind, nx=nx)
+        best.pop("series")
+        rows.append(best)
+    md = ["", "| scaling | Nx x Ny | atoms | ranks | ms/step | atom-steps/s | efficiency | " +
+          " | ".join(f"{k} ms/step" for k in SECTIONS) + " |", "|---|---|---|---|---|---|---|" + "---|" * len(SECTIONS)]
+    for kind in ("strong", "weak"):
+        mine = [r for r in rows if r["kind"] == kind]
+        t1 = mine[0]["loop_s"] / mine[0]["steps"]
+        for r in mine:
+            per = r["loop_s"] / r["steps"]
+            eff = t1 / (per * r["nprocs"]) if kind == "strong" else t1 / per
+            ranks = f"{r['nprocs']}" + (" (oversubscribed: 2 cores)" if r["nprocs"] > 2 else "")
+            md.append(f"| {kind} | {r['nx']} x 60 | {r['atoms']} | {ranks} | {1e3 * per:.3f} | "
+                      f"{r['atoms'] / per:.3e} | {eff:.2f} | " +
+                      " | ".join(f"{1e3 * r['sections'].get(k, 0.0) / r['steps']:.3f}" for k in SECTIONS) + " |")
+    return rows, md
 
 
 def main(argv=None):
@@ -90,15 +134,14 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=3000)
     ap.add_argument("--nprocs", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--repeat", type=int, default=2, help="runs per configuration; the fastest is reported")
+    ap.add_argument("--scaling", action="store_true", help="add the strong- and weak-scaling table")
     ap.add_argument("--outdir", default=str(ROOT / "runs" / "levers"))
     args = ap.parse_args(argv)
     out = Path(args.outdir).resolve()
     out.mkdir(parents=True, exist_ok=True)
     args.outdir = str(out)
-    pre = out / "pre"
-    run_case(pre, Nx=150, Ny=60, relax_steps=args.pre_steps, strain=1e-9, out_every=1000, snap_strain=1.0,
-             alpha=0.93, mu=0.1, pair="granular")
-    restart = str(pre / "final.restart")
+    # stock's restart: stock pair granular continues only a history its own instance wrote (2023+ releases)
+    restart = relaxed_restart(out, 150, args.pre_steps, "granular")
     rows = []
     for n in args.nprocs:
         stock_series = None
@@ -124,10 +167,14 @@ def main(argv=None):
             base = mine[0]["loop_s"] / mine[0]["steps"]
             md.append(f"| {n} | {r['name']} | {1e3 * per:.3f} | {1e3 * r['pair_s'] / r['steps']:.3f} | "
                       f"{1e3 * r['modify_s'] / r['steps']:.3f} | {base / per:.2f}x | {prev / per:.2f}x | yes |")
+    scaling_rows = []
+    if args.scaling:
+        scaling_rows, lines = scaling(args, out)
+        md += lines
     text = "\n".join(md) + "\n"
     (out / "levers.md").write_text(text)
     (out / "levers.json").write_text(json.dumps(dict(date=time.strftime("%Y-%m-%d %H:%M:%S"), steps=args.steps,
-                                                     rows=rows), indent=1))
+                                                     rows=rows, scaling=scaling_rows), indent=1))
     print(text)
     return 0
 
