@@ -68,15 +68,16 @@ PRESETS = {
     #   mu >= 0.03: the fast deck's rate (dislocation speed 0.52 m/s, 0.0706/s), CLASSIFY_WINDOW strain after
     #     the first drop for the glide/breakage classifier, snapshots every 0.01;
     #   mu <= 0.01 (the Peierls and crossover regime): SMALL_MU_RATE (CROSSOVER_RATE at mu = 0.01), 4 Peierls
-    #     periods after the first drop, capped at strain 0.02 (first drops come by 0.006; at alpha = 0.99 there
-    #     may be none above the floor).
+    #     periods after the first drop, capped at strain 0.006 (mu <= 3e-3: first drops by 0.0018) and 0.02
+    #     (mu = 0.01: by 0.0055); at alpha = 0.99 there is none above the floor at mu <= 3e-3, and the cap
+    #     is what such a case costs (0.006 at 1e-3/s: 674 000 steps).
     # Control crystals (no dislocation, no Peierls regime) always use the fast rate.
     "paper": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, post_yield=CLASSIFY_WINDOW,
                        snap_strain=0.01, restart_every=20000),
-        regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=0.02, snap_strain=1, restart_every=100000))
-                      for mu_max, rate in ((3e-3, SMALL_MU_RATE), (0.01, CROSSOVER_RATE))),
+        regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000))
+                      for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         # `analysis.sweep study`: control crystals (no dislocation) and mu_c bisected to +-0.01 (issue #11)
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),

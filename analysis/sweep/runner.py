@@ -92,6 +92,8 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
                             r.unlink(missing_ok=True)
                     try:
                         ensure_summary(c["dir"])
+                    except SweepInterrupted:
+                        raise                  # a signal during a summary stops the sweep, as anywhere else
                     except Exception as exc:   # noqa: BLE001 - a summary failure must not stop the sweep
                         log(f"sweep: {c['name']}: summary failed: {exc}")
                     summarized.add(c["name"])

@@ -12,7 +12,7 @@ def test_small_mu_cases_run_at_the_paper_rate(tmp_path):
         mu = float(v["mu"])
         if mu <= 0.01:
             assert v["rate"] == ("0.003" if mu == 0.01 else "0.001"), name
-            assert v["post_yield"] == "0.0005" and v["strain"] == "0.02", name
+            assert v["post_yield"] == "0.0005" and v["strain"] == ("0.02" if mu == 0.01 else "0.006"), name
         else:
             assert "rate" not in v and v["post_yield"] == "0.03", name   # in.fast.lmp's v_core rate
         assert v["Nx"] == "150" and v["Ny"] == "60"

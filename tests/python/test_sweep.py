@@ -458,3 +458,24 @@ def test_rejected_case_ends_cleanly_under_partitions(tmp_path):
     assert failed_cases(work, 2) == {bad["name"]: "ERROR: deck variable nu = 0.7 must lie in (-1, 0.5] "
                                                   "(inputs/include/check_params.lmp)"}
     assert "nu = 0.7 must lie in (-1, 0.5]" in (Path(bad["dir"]) / "log.lammps").read_text()
+
+
+def test_signal_during_a_summary_stops_the_sweep(tmp_path, tiny, monkeypatch):
+    """A SIGTERM that arrives while a finished case is summarised stops the sweep (SweepInterrupted), like one
+    arriving anywhere else: before the fix the summary's error handler took it for a failed summary, the
+    sweep went on and relaunched the cases the signal had already terminated."""
+    from analysis.sweep import runner
+    out, _ = tiny
+    copy = tmp_path / "sweep"
+    shutil.copytree(out, copy, ignore=shutil.ignore_patterns(".sweep"))
+    cases = presets.grid_cases(copy, "tiny")
+    assert all(is_finished(c["dir"]) for c in cases)
+
+    def interrupted(case_dir):
+        raise runner.SweepInterrupted("signal 15")
+
+    monkeypatch.setattr(runner, "ensure_summary", interrupted)
+    logged = []
+    with pytest.raises(runner.SweepInterrupted):
+        runner.run_cases(cases, progress=False, log=logged.append)
+    assert not any("summary failed" in m for m in logged)
