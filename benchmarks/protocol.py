@@ -67,6 +67,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--nprocs", type=int, default=2)
     ap.add_argument("--cases", nargs="+", choices=sorted(CASES), default=list(CASES))
+    ap.add_argument("--configs", nargs="+", choices=[c for c, _ in CONFIGS], default=[c for c, _ in CONFIGS],
+                    help="configurations to run (each still adds the earlier ones' settings)")
     ap.add_argument("--outdir", default=str(ROOT / "runs" / "protocol"))
     args = ap.parse_args(argv)
     out = Path(args.outdir).resolve()
@@ -76,8 +78,8 @@ def main(argv=None):
         settings, base = {}, None
         for config, extra in CONFIGS:
             settings.update(extra)
-            if config == "+window" and CASES[case][1] < 0.03:
-                continue        # the window lever applies at mu >= 0.03 only
+            if config not in args.configs or (config == "+window" and CASES[case][1] < 0.03):
+                continue        # not asked for; the window lever applies at mu >= 0.03 only
             r = run(case, config, dict(settings), args, out)
             base = base or r
             rows.append(r)
