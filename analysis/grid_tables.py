@@ -4,8 +4,9 @@ the grid cases only (dislocation yes, mu on the preset's grid; bisection and con
     python3 -m analysis.grid_tables runs/paper_study/results.csv [--mus 0 1e-4 ...] > tables.md
 
 Cells: the class letter with D_Z per column; sigma*_xy/E (in brackets sigma_xy,max/E where there is no first
-drop); sigma*_yy/E; their ratio; gamma*; the drop over E and over the noise; the wall time per case and its
-relaxation + shear steps. Numbers to 3 significant digits, '–' where the quantity is undefined.
+drop); sigma*_yy/E; their ratio; gamma*; the drop over E and over the noise; sigma*_xy/E under 1 % and 5 %
+drop fractions; Z-bar at the start and end of the shear; the wall time per case and its relaxation + shear
+steps. Numbers to 3 significant digits, '–' where the quantity is undefined.
 """
 import argparse
 import sys
@@ -47,6 +48,10 @@ TABLES = (
     ("σ*_xy/σ*_yy", lambda r: _g(r.get("ratio"))),
     ("γ*", lambda r: _g(r.get("gamma_star"))),
     ("drop at the first drop / E, and drop / noise", _drop),
+    ("σ*_xy/E with a 1 % and a 5 % drop fraction instead of 0.2 % (– : no drop)",
+     lambda r: f"{_g(r.get('sigma_xy_star_drop1pct'))} / {_g(r.get('sigma_xy_star_drop5pct'))}"),
+    ("Z̄ at the start of shear → at the end (γ_end)",
+     lambda r: f"{_g(r.get('Zbar_start'), 4)}→{_g(r.get('Zbar_end'), 4)} ({_g(r.get('gamma_end'), 2)})"),
     ("wall time per case [s] and relaxation + shear steps", _cost),
 )
 
