@@ -60,6 +60,7 @@ ComputeStressWall::ComputeStressWall(LAMMPS *lmp, int narg, char **arg) :
 
   vector_flag = 1;
   size_vector = 4;
+  timeflag = 1;    // the store sums the wall forces only on the steps this compute is scheduled for
   extvector = 0;
   vector = new double[size_vector];
 
@@ -68,6 +69,7 @@ ComputeStressWall::ComputeStressWall(LAMMPS *lmp, int narg, char **arg) :
   id_store = std::string(id) + "_STORE";
   modify->add_fix(id_store + " all STRESS/WALL/STORE " + arg[3] + " " + arg[4]);
   store = find_store();
+  store->owner = this;
 }
 
 // the internal fix under id_store; an error if it was deleted or another fix took its ID
@@ -91,6 +93,7 @@ ComputeStressWall::~ComputeStressWall()
 void ComputeStressWall::init()
 {
   store = find_store();
+  store->owner = this;
 
   // an atom in both walls would be summed into one of them only
   const int bottombit = group->bitmask[group->find(id_bottom)];
@@ -109,7 +112,8 @@ void ComputeStressWall::compute_vector()
   invoked_vector = update->ntimestep;
   store = find_store();    // the fix may have been replaced since init (a compute invoked between runs)
   if (store->stored_step != update->ntimestep)
-    error->all(FLERR, "Compute stress/wall: no wall forces stored on step {} (invoke it during a run)",
+    error->all(FLERR, "Compute stress/wall: no wall forces stored on step {} (invoke it during a run, from "
+               "a command that schedules its computes: thermo, dump, fix print, fix halt, fix ave/*, ...)",
                update->ntimestep);
 
   double force[4];

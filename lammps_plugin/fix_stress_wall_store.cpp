@@ -2,6 +2,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "compute.h"
 #include "error.h"
 #include "force.h"
 #include "group.h"
@@ -14,7 +15,7 @@ using namespace FixConst;
 
 // arguments: ID all STRESS/WALL/STORE bottom-group top-group
 FixStressWallStore::FixStressWallStore(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), wall_force{0.0, 0.0, 0.0, 0.0}, stored_step(-1), nmax(0), fxy(nullptr)
+    Fix(lmp, narg, arg), wall_force{0.0, 0.0, 0.0, 0.0}, stored_step(-1), owner(nullptr), nmax(0), fxy(nullptr)
 {
   if (narg != 5) error->all(FLERR, "Illegal fix STRESS/WALL/STORE command (internal to compute stress/wall)");
   const int ibottom = group->find(arg[3]);
@@ -35,15 +36,24 @@ int FixStressWallStore::setmask()
   return PRE_REVERSE;
 }
 
-void FixStressWallStore::setup_pre_reverse(int eflag, int vflag)
+// the setup of every run sums (its first step may be read by a print after a run 0)
+void FixStressWallStore::setup_pre_reverse(int /*eflag*/, int /*vflag*/)
 {
-  pre_reverse(eflag, vflag);
+  sum_wall_forces();
+}
+
+// Inside a run only the steps the compute is scheduled for are summed: the copy and the extra reverse
+// communication below cost about a tenth of a step (docs/accuracy-vs-cost.md). A compute invoked on a step
+// nobody announced finds stored_step behind and stops with an error.
+void FixStressWallStore::pre_reverse(int /*eflag*/, int /*vflag*/)
+{
+  if (owner == nullptr || owner->matchstep(update->ntimestep)) sum_wall_forces();
 }
 
 // Called before LAMMPS sums the ghost atoms' forces into their owners (with newton on). A copy of (fx, fy)
 // is summed here with the same reverse communication (same swaps, same order of additions), so the sums
 // equal, bit for bit, those of atom->f after the reverse communication, before any fix's post_force.
-void FixStressWallStore::pre_reverse(int /*eflag*/, int /*vflag*/)
+void FixStressWallStore::sum_wall_forces()
 {
   const double *const *f = atom->f;
   const int nlocal = atom->nlocal;

@@ -3,7 +3,9 @@
    interaction forces on the two wall groups at the pre_reverse stage, after
    the pair (and any bonded or kspace) forces are computed and before any fix
    acts in post_force, so no fix (setforce, aveforce, move, ...) can change
-   them first, wherever it is defined.
+   them first, wherever it is defined. It sums on the steps its compute is
+   scheduled for (Compute::matchstep: the steps fix print, fix halt, thermo,
+   ... announce, as for the pe and virial computes), not on every step.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -33,8 +35,10 @@ class FixStressWallStore : public Fix {
   // local sums {Fx, Fy} on the bottom wall, then on the top wall
   double wall_force[4];
   bigint stored_step;    // step of the last sum, -1 before the first
+  class Compute *owner;  // the compute whose invocation steps are summed for (set by it)
 
  private:
+  void sum_wall_forces();
   int bottombit, topbit;
   int nmax;
   double **fxy;    // per-atom copy of (fx, fy), owned and ghost atoms, summed like atom->f

@@ -115,6 +115,45 @@ def test_relaxed_top_and_bottom_agree(tmp_path):
     assert abs(syy_top - syy_bot) <= 1e-8 * syy_top
 
 
+
+SCHEDULE_STEPS = 600
+
+
+def schedule_script(grid, thermo_every, consumers):
+    """The relaxation of stress_script, with the walls read by `consumers` (a fix print every 7 steps and
+    whatever else) and thermo every thermo_every steps."""
+    head = f"processors {grid}\n" if grid else ""
+    row = "$(step) $(c_walls[1]:%.17g) $(c_walls[2]:%.17g) $(c_walls[3]:%.17g) $(c_walls[4]:%.17g)"
+    return (head + lattice_script(NX, NY, d=D) + model_script(d=D, E=E)
+            + f"compute walls all stress/wall bottom top thickness {D} modulus {E}\n"
+            + f"thermo_style custom step c_walls[2]\nthermo {thermo_every}\n"
+            + f'fix rows all print 7 "{row}" file rows.txt screen no\n' + consumers
+            + RELAX.format(relax=SCHEDULE_STEPS)
+            + f'print "{row}" append rows.txt screen no\n')
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_sums_only_on_scheduled_steps_are_those_of_every_step(tmp_path, nprocs):
+    """The internal fix sums the wall forces only on the steps its compute is scheduled for: the rows that a
+    fix print every 7 steps, a fix vector every 5 steps, a fix halt every 3 steps (which never fires) and the
+    print after the run read are bitwise those of a run whose thermo reads the compute on every step."""
+    grid = "2 1 1" if nprocs == 2 else None
+    more = ("variable sxy equal c_walls[1]\nfix hist all vector 5 v_sxy\n"
+            "fix never all halt 3 v_sxy > 1.0e30 error hard\n")
+    got_rows = {}
+    for name, thermo_every, consumers in (("every_step", 1, ""), ("scheduled", 1000, ""),
+                                          ("scheduled_more", 1000, more)):
+        work = tmp_path / name
+        work.mkdir()
+        run_script(schedule_script(grid, thermo_every, consumers), work, nprocs=nprocs, timeout=120)
+        got_rows[name] = (work / "rows.txt").read_text().splitlines()
+    reference = got_rows["every_step"]
+    assert len(reference) == SCHEDULE_STEPS // 7 + 3    # title, step 0, every 7th step, the print after the run
+    assert reference[-1].split()[0] == str(SCHEDULE_STEPS)
+    assert float(reference[-1].split()[2]) > 1e-3        # sigma_yy of the top wall: a real compression
+    assert got_rows["scheduled"] == reference
+    assert got_rows["scheduled_more"] == reference
+
 # ---- errors ------------------------------------------------------------------------------------------------
 
 def base():
