@@ -61,6 +61,9 @@ BAD = [
     ("yield_after", "-1", "deck variable yield_after = -1 must be >= 0"),
     ("yield_floor", "-1e-7", "deck variable yield_floor = -1e-7 must be >= 0"),
     ("shear_ramp", "-0.01", "deck variable shear_ramp = -0.01 must be >= 0"),
+    ("approach_strain", "-0.01", "deck variable approach_strain = -0.01 must be >= 0"),
+    ("approach_rate", "0", "deck variable approach_rate = 0 must be > 0"),
+    ("approach_strain", "0.0005", "deck variable approach_strain = 0.0005 > 0 needs shear_ramp > 0"),
     ("shear_quench", "maybe", "deck variable shear_quench = maybe must be yes or no"),
     ("thermo_every", "0", "deck variable thermo_every = 0 must be an integer >= 1"),
     ("thermo_every", "1.5", "Expected integer parameter instead of '1.5'", "thermo_every_must_be_an_integer"),
@@ -94,6 +97,20 @@ def test_bad_deck_variable_is_rejected(tmp_path, name, value, message):
         log = (tmp_path / "log.lammps").read_text()
         assert all(m in log for m in message), log[-1500:]
     assert not (tmp_path / "done.json").exists()
+    assert not (tmp_path / "shear.csv").exists()
+
+
+@pytest.mark.parametrize("extra,message", [
+    (dict(approach_strain=0.01), "approach_strain = 0.01 must be < strain = 0.001"),
+    (dict(approach_strain=0.0005, approach_rate=2.0), "approach_strain = 0.0005 must be >= approach_rate*shear_ramp/2 = 0.01"),
+], ids=["beyond the cap", "inside the start ramp"])
+def test_bad_rate_stepping_is_rejected(tmp_path, extra, message):
+    """Rate stepping (inputs/include/approach.lmp) needs its approach to end after the start ramp and before
+    the strain cap."""
+    proc = run_case(tmp_path, check=False, Nx=10, Ny=6, relax_steps=100, rate=1.0, strain=0.001, shear_ramp=0.01,
+                    **extra)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 1 and f"ERROR: deck variable {message}" in out, out[-1500:]
     assert not (tmp_path / "shear.csv").exists()
 
 

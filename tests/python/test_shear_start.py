@@ -66,6 +66,50 @@ def test_ramp_moves_the_wall_as_prescribed(relaxed, tmp_path):
     assert s["gamma"][-1] >= CASE["strain"]
 
 
+def approach_displacement(t, va, vw, T, x1):
+    """Top wall displacement of the rate-stepped shear (inputs/include/approach.lmp), written out again."""
+    t1 = x1 / va + 0.5 * T
+    tau = t - t1
+    return np.select(
+        [t < T, tau < 0.0, tau < T],
+        [0.5 * va * (t - T / np.pi * np.sin(np.pi * t / T)), va * (t - 0.5 * T),
+         x1 + vw * tau + 0.5 * (va - vw) * (tau + T / np.pi * np.sin(np.pi * tau / T))],
+        x1 + vw * tau + 0.5 * (va - vw) * T)
+
+
+def test_approach_moves_the_wall_as_prescribed(relaxed, tmp_path):
+    """Rate stepping: the wall runs at approach_rate up to approach_strain, turns smoothly to rate over
+    shear_ramp, and the strain column is its displacement over H; the cap is reached at `rate`."""
+    ramp, fast, x_strain = 0.002, 2.0, 0.008                   # approach: 4x the rate, to strain 0.008
+    run_case(tmp_path, resume="relaxed", restart_file=relaxed / "relaxed.restart", shear_ramp=ramp,
+             approach_rate=fast, approach_strain=x_strain, **CASE)
+    H = np.sqrt(3.0) * (CASE["Ny"] + 1) * CASE["alpha"] * D / 2.0
+    va, vw = fast * H, CASE["rate"] * H
+    s = read_series(tmp_path / "shear.csv")
+    t = s["step"] * DT
+    np.testing.assert_allclose(s["gamma"], approach_displacement(t, va, vw, ramp, x_strain * H) / H,
+                               rtol=1e-9, atol=1e-15)
+    t1 = x_strain * H / va + 0.5 * ramp
+    # the displacement written out is continuous, with the velocity expected, across every phase boundary
+    # (a jump of either would launch an elastic wave)
+    for tb in (ramp, t1, t1 + ramp):
+        x = approach_displacement(np.array([tb - 1e-9, tb + 1e-9]), va, vw, ramp, x_strain * H)
+        assert abs((x[1] - x[0]) / 2e-9 - (va if tb <= t1 else vw)) < 1e-6 * va
+    late = t > t1 + ramp
+    assert np.allclose(np.diff(s["gamma"][late]) / np.diff(t[late]), CASE["rate"], rtol=1e-9)
+    assert s["gamma"][-1] >= CASE["strain"] and s["gamma"][-2] < CASE["strain"]
+    frames = read_dump(tmp_path / "shear.dump")
+    x0 = wall_x(frames[0])
+    L = CASE["Nx"] * CASE["alpha"] * D
+    for fr in frames[1:]:
+        dx = (wall_x(fr) - x0 + 0.5 * L) % L - 0.5 * L
+        np.testing.assert_allclose(dx, approach_displacement(fr["timestep"] * DT, va, vw, ramp, x_strain * H),
+                                   rtol=0, atol=2.0e-7)
+    # fewer steps than the whole shear at `rate`: the approach ran 4x faster
+    steps_at_rate = np.ceil((CASE["strain"] / CASE["rate"] + 0.5 * ramp) / DT)
+    assert s["step"][-1] < 0.7 * steps_at_rate
+
+
 def test_ramp_lowers_the_start_transient(relaxed, tmp_path):
     """The wall's velocity jump launches an elastic wave that the bottom wall feels as a stress jump; over
     the first strain 1e-3 the ramped start's top-bottom wall stress difference is smaller."""
