@@ -102,7 +102,7 @@ def test_bad_deck_variable_is_rejected(tmp_path, name, value, message):
 
 @pytest.mark.parametrize("extra,message", [
     (dict(approach_strain=0.01), "approach_strain = 0.01 must be < strain = 0.001"),
-    (dict(approach_strain=0.0005, approach_rate=2.0), "approach_strain = 0.0005 must be >= approach_rate*shear_ramp/2 = 0.01"),
+    (dict(approach_strain=0.0005, approach_rate=2.0), "approach_strain = 0.0005 must be >= (2 approach_rate + rate) shear_ramp/2 = 0.025"),
 ], ids=["beyond the cap", "inside the start ramp"])
 def test_bad_rate_stepping_is_rejected(tmp_path, extra, message):
     """Rate stepping (inputs/include/approach.lmp) needs its approach to end after the start ramp and before

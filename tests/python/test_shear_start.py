@@ -66,8 +66,10 @@ def test_ramp_moves_the_wall_as_prescribed(relaxed, tmp_path):
     assert s["gamma"][-1] >= CASE["strain"]
 
 
-def approach_displacement(t, va, vw, T, x1):
-    """Top wall displacement of the rate-stepped shear (inputs/include/approach.lmp), written out again."""
+def approach_displacement(t, va, vw, T, xs):
+    """Top wall displacement of the rate-stepped shear (inputs/include/approach.lmp), written out again: at
+    va, then turning over T so that it is at vw from displacement xs on."""
+    x1 = xs - 0.5 * (va + vw) * T
     t1 = x1 / va + 0.5 * T
     tau = t - t1
     return np.select(
@@ -78,8 +80,9 @@ def approach_displacement(t, va, vw, T, x1):
 
 
 def test_approach_moves_the_wall_as_prescribed(relaxed, tmp_path):
-    """Rate stepping: the wall runs at approach_rate up to approach_strain, turns smoothly to rate over
-    shear_ramp, and the strain column is its displacement over H; the cap is reached at `rate`."""
+    """Rate stepping: the wall runs at approach_rate, turns smoothly to rate over shear_ramp so that it is at
+    rate from approach_strain on, and the strain column is its displacement over H; the cap is reached at
+    `rate`."""
     ramp, fast, x_strain = 0.002, 2.0, 0.008                   # approach: 4x the rate, to strain 0.008
     run_case(tmp_path, resume="relaxed", restart_file=relaxed / "relaxed.restart", shear_ramp=ramp,
              approach_rate=fast, approach_strain=x_strain, **CASE)
@@ -89,7 +92,7 @@ def test_approach_moves_the_wall_as_prescribed(relaxed, tmp_path):
     t = s["step"] * DT
     np.testing.assert_allclose(s["gamma"], approach_displacement(t, va, vw, ramp, x_strain * H) / H,
                                rtol=1e-9, atol=1e-15)
-    t1 = x_strain * H / va + 0.5 * ramp
+    t1 = (x_strain * H - 0.5 * (va + vw) * ramp) / va + 0.5 * ramp
     # the displacement written out is continuous, with the velocity expected, across every phase boundary
     # (a jump of either would launch an elastic wave)
     for tb in (ramp, t1, t1 + ramp):
@@ -97,6 +100,7 @@ def test_approach_moves_the_wall_as_prescribed(relaxed, tmp_path):
         assert abs((x[1] - x[0]) / 2e-9 - (va if tb <= t1 else vw)) < 1e-6 * va
     late = t > t1 + ramp
     assert np.allclose(np.diff(s["gamma"][late]) / np.diff(t[late]), CASE["rate"], rtol=1e-9)
+    assert abs(s["gamma"][late][0] - x_strain) < CASE["rate"] * CASE["out_every"] * DT   # at rate from approach_strain
     assert s["gamma"][-1] >= CASE["strain"] and s["gamma"][-2] < CASE["strain"]
     frames = read_dump(tmp_path / "shear.dump")
     x0 = wall_x(frames[0])
@@ -107,7 +111,7 @@ def test_approach_moves_the_wall_as_prescribed(relaxed, tmp_path):
                                    rtol=0, atol=2.0e-7)
     # fewer steps than the whole shear at `rate`: the approach ran 4x faster
     steps_at_rate = np.ceil((CASE["strain"] / CASE["rate"] + 0.5 * ramp) / DT)
-    assert s["step"][-1] < 0.7 * steps_at_rate
+    assert s["step"][-1] < 0.8 * steps_at_rate
 
 
 def test_ramp_lowers_the_start_transient(relaxed, tmp_path):
