@@ -12,6 +12,8 @@ the deck's guards every 8 steps: 25 rows per Peierls period) for --steps steps i
   +no-pe      uncompute thermo_pe and thermo_press (otherwise every fix print / fix halt step schedules
               them and the pair tallies energy and virial there)
   +inplane    fix nve/sphere/2d instead of nve/sphere + enforce2d (bitwise the same motion)
+  +guards100  the three blow-up guards (fix halt) every 100 steps instead of every 8 (the fast deck's
+              guard_every): the series rows stay every 8 steps
 
 Every configuration's series (fix print, 10 digits) must equal stock's: the levers are exact, and the
 benchmark stops if one is not. Reported: the loop time per step (best of --repeat), its Pair and Modify
@@ -59,10 +61,10 @@ compute ke_r all erotate/sphere
 variable ke equal c_ke_t+c_ke_r
 variable natoms_now equal atoms
 variable natoms_start equal $(atoms)
-fix halt_on_lost_atoms all halt ${out} v_natoms_now < ${natoms_start} error hard message yes
+fix halt_on_lost_atoms all halt ${guard} v_natoms_now < ${natoms_start} error hard message yes
 variable not_finite equal "(v_ke != v_ke) || (c_walls[1] != c_walls[1])"
-fix halt_on_nan all halt ${out} v_not_finite > 0.5 error hard message yes
-fix halt_on_ke all halt ${out} v_ke > 1.0e3 error hard message yes
+fix halt_on_nan all halt ${guard} v_not_finite > 0.5 error hard message yes
+fix halt_on_ke all halt ${guard} v_ke > 1.0e3 error hard message yes
 thermo 5000
 thermo_style custom step c_walls[1] c_walls[2] c_coord v_ke
 fix series all print ${out} "$(step),$(c_walls[1]:%.10g),$(c_walls[2]:%.10g),$(c_walls[3]:%.10g),$(c_walls[4]:%.10g),$(c_coord:%.10g),$(v_ke:%.10g)" file series.csv screen no
@@ -73,19 +75,21 @@ velocity top set ${vw} 0.0 0.0
 fix shear_top top move linear ${vw} 0.0 0.0
 run ${steps}
 """
-# (name, pair, integrator, keep thermo pe/press), cumulative
-CONFIGS = (("stock", "granular", "stock", True), ("+hmt", "granular/hmt", "stock", True),
-           ("+no-pe", "granular/hmt", "stock", False), ("+inplane", "granular/hmt", "inplane", False))
+GUARD_EVERY = 100      # the fast deck's guard_every
+# (name, pair, integrator, keep thermo pe/press, guard interval), cumulative
+CONFIGS = (("stock", "granular", "stock", True, OUT_EVERY), ("+hmt", "granular/hmt", "stock", True, OUT_EVERY),
+           ("+no-pe", "granular/hmt", "stock", False, OUT_EVERY), ("+inplane", "granular/hmt", "inplane", False, OUT_EVERY),
+           ("+guards100", "granular/hmt", "inplane", False, GUARD_EVERY))
 
 
 SECTIONS = ("Pair", "Neigh", "Comm", "Modify", "Output", "Other")
 
 
-def measure(name, pair, integrator, keep_pe, nprocs, args, restart, rep):
+def measure(name, pair, integrator, keep_pe, guard, nprocs, args, restart, rep):
     wd = Path(args.outdir) / f"np{nprocs}_{name.strip('+')}_{rep}"
     text = HEAD + PAIRS[pair] + OBSERVABLES + ("" if keep_pe else NO_PE) + INTEGRATORS[integrator] + TAIL
     run_script(text, wd, nprocs=nprocs, variables=dict(restart=restart, steps=args.steps, out=OUT_EVERY,
-                                                        rate=RATE, **MATERIAL))
+                                                        guard=guard, rate=RATE, **MATERIAL))
     last = runs((wd / "log.lammps").read_text())[-1]
     return dict(name=name, nprocs=nprocs, loop_s=last.loop_s, steps=last.steps, atoms=last.atoms,
                 pair_s=last.sections["Pair"]["avg"], modify_s=last.sections["Modify"]["avg"],
@@ -108,7 +112,7 @@ def scaling(args, out):
     for kind, nx, n in (("strong", 150, 1), ("strong", 150, 2), ("strong", 150, 4),
                         ("weak", 75, 1), ("weak", 150, 2), ("weak", 300, 4)):
         restart = relaxed_restart(out, nx, args.pre_steps, "granular/hmt")
-        best = min((measure(f"{kind}_nx{nx}", "granular/hmt", "inplane", False, n, args, restart, r)
+        best = min((measure(f"{kind}_nx{nx}", "granular/hmt", "inplane", False, GUARD_EVERY, n, args, restart, r)
                     for r in range(args.repeat)), key=lambda r: r["loop_s"])
         best.update(kind=kind, nx=nx)
         best.pop("series")
@@ -145,8 +149,8 @@ def main(argv=None):
     rows = []
     for n in args.nprocs:
         stock_series = None
-        for name, pair, integ, keep in CONFIGS:
-            best = min((measure(name, pair, integ, keep, n, args, restart, r) for r in range(args.repeat)),
+        for name, pair, integ, keep, guard in CONFIGS:
+            best = min((measure(name, pair, integ, keep, guard, n, args, restart, r) for r in range(args.repeat)),
                        key=lambda r: r["loop_s"])
             if stock_series is None:
                 stock_series = best["series"]

@@ -2,6 +2,7 @@
 """Benchmark: the protocol levers of issue #15 on whole paper-size cases, cumulatively, with their error.
 
     /usr/bin/python3 benchmarks/protocol.py [--nprocs 2] [--cases glide breakage peierls] [--outdir DIR]
+        [--configs ...] [--ladder DIR]
 
 Each case (glide: alpha 0.93, mu 0.1; breakage: alpha 0.97, mu 0.5; peierls: alpha 0.93, mu 0 at the
 paper's rate) runs with the `paper` preset's variables for its mu (analysis.sweep.presets), from the empty
@@ -11,11 +12,18 @@ box to the end of its shear, in each configuration:
               drop at mu >= 0.03
   +inplane    fix nve/sphere/2d (exact)
   +window     0.03 strain after the first drop (mu >= 0.03; analysis.window_study)
-  +damped     relax_damp 250 1/s: a drag on the bulk during the relaxation
+  +damped     relax_damp 250 1/s: a drag on the bulk during the relaxation (dropped: not in what follows)
+  fast5       (not cumulative; the default at mu >= 0.03 with inplane and the window) the shear 5x faster,
+              rate 5 x 0.52 m/s / (Nx H) (0.353 1/s at alpha 0.93), 5 series rows per Peierls period
+  stepped     fast5, then a second pass (analysis.rate_study stepping): fast5's relaxed crystal sheared at
+              0.353-like rates up to 0.7 x fast5's first-drop strain and at 0.02 1/s from there until its
+              own first drop (inputs/include/approach.lmp). sigma* from the second pass, the class from
+              fast5; the time is both passes'
 
 Reported per case and configuration: wall time (LAMMPS loop time, all runs), relaxation and shear steps,
-sigma*_xy/E, sigma*_yy/E, gamma* and the class, with sigma*_xy's and sigma*_yy's change against `before`.
-Results: OUT/protocol.md, OUT/protocol.json.
+sigma*_xy/E, sigma*_yy/E, gamma* and the class, with sigma*_xy's and sigma*_yy's change against `before`, and
+with --ladder DIR (an analysis.rate_study output holding the case at 0.02 1/s) sigma*_xy's change against that
+slow-rate reference. Results: OUT/protocol.md, OUT/protocol.json.
 """
 import argparse
 import json
@@ -35,6 +43,11 @@ CONFIGS = (("before", dict(integrator="stock", post_yield_fast=0.05)),
            ("+inplane", dict(integrator="inplane")),
            ("+window", dict(post_yield_fast=0.03)),
            ("+damped", dict(relax_damp=250)))
+FAST = 5                # fast5's factor on the fast deck's dislocation speed
+SLOW_RATE = 0.02        # the stepped pass's rate [1/s] (rate ladder: within 0.1 % of 0.01 1/s at alpha 0.93, mu 0.1)
+KAPPA = 0.7             # approach strain / fast5's first-drop strain (the ladder's slow first drops: >= 0.79)
+# from scratch after `+window`, without the damped relaxation
+PASSES = {"fast5": dict(integrator="inplane", post_yield_fast=0.03, v_core=0.52 * FAST, peierls_samples=5)}
 
 
 def run(case, config, settings, args, out):
@@ -53,10 +66,44 @@ def run(case, config, settings, args, out):
     wall = time.time() - t0
     s = summarize_case(wd)
     y = s["results"]["yield"] or {}
-    relax = s["results"]["relaxation_end"]["step"]
     return dict(case=case, config=config, wall_s=wall, loop_s=loop_time(wd / "log.lammps")[0],
-                relax_steps=relax, shear_steps=s["results"]["shear_end"]["step"] - relax,
-                sxy=y.get("sxy"), syy=y.get("syy"), gamma=y.get("gamma"), cls=s["sweep"]["class"])
+                relax_steps=s["results"]["relaxation_end"]["step"], shear_steps=s["results"]["shear_end"]["step"],
+                sxy=y.get("sxy"), syy=y.get("syy"), gamma=y.get("gamma"), cls=s["sweep"]["class"], dir=str(wd))
+
+
+def run_stepped(case, first, args, out):
+    """The stepped second pass on `first`'s (fast5's) relaxed crystal: a row with both passes' time."""
+    alpha, mu = CASES[case]
+    name = f"{case}_stepped"
+    variables = dict(make_case(out, alpha, mu, "paper")["variables"])
+    variables.update(rate=str(SLOW_RATE), approach_rate=f"{float(first['rate']):.6g}",
+                     approach_strain=f"{KAPPA * first['gamma']:.6g}", post_yield="5e-4",
+                     strain=f"{first['gamma'] + 0.01:.6g}", resume="relaxed",
+                     restart_file=str(Path(first["dir"]) / "relaxed.restart"), outdir=str(out / name))
+    t0 = time.time()
+    run_lammps(make_case(out, alpha, mu, "paper")["deck"], variables=variables, nprocs=args.nprocs,
+               extra_args=("-log", "none"))
+    wall = time.time() - t0
+    s = summarize_case(out / name)
+    y = s["results"]["yield"] or {}
+    return dict(case=case, config="stepped", wall_s=first["wall_s"] + wall,
+                loop_s=first["loop_s"] + loop_time(out / name / "log.lammps")[0], relax_steps=first["relax_steps"],
+                shear_steps=first["shear_steps"] + s["results"]["shear_end"]["step"], sxy=y.get("sxy"),
+                syy=y.get("syy"), gamma=y.get("gamma"), cls=first["cls"], dir=str(out / name))
+
+
+def ladder_reference(ladder, case):
+    """sigma*_xy/E of the case sheared at SLOW_RATE in an analysis.rate_study output, or None."""
+    from analysis.rate_study import case_name, case_result
+    alpha, mu = CASES[case]
+    res = case_result(Path(ladder) / case_name(alpha, mu, SLOW_RATE)) if ladder else None
+    return res["yield"].sxy if res and res["yield"] else None
+
+
+def deck_rate(case_dir):
+    """The shear rate a case's deck ran at (its log's parameters)."""
+    from analysis.lammps_log import deck_parameters
+    return deck_parameters(Path(case_dir) / "log.lammps")["rate"]
 
 
 def rel(a, b):
@@ -67,8 +114,10 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--nprocs", type=int, default=2)
     ap.add_argument("--cases", nargs="+", choices=sorted(CASES), default=list(CASES))
-    ap.add_argument("--configs", nargs="+", choices=[c for c, _ in CONFIGS], default=[c for c, _ in CONFIGS],
-                    help="configurations to run (each still adds the earlier ones' settings)")
+    names = [c for c, _ in CONFIGS] + list(PASSES) + ["stepped"]
+    ap.add_argument("--configs", nargs="+", choices=names, default=names,
+                    help="configurations to run (each of CONFIGS still adds the earlier ones' settings)")
+    ap.add_argument("--ladder", help="analysis.rate_study output with the cases at 0.02 1/s (the reference)")
     ap.add_argument("--outdir", default=str(ROOT / "runs" / "protocol"))
     args = ap.parse_args(argv)
     out = Path(args.outdir).resolve()
@@ -85,17 +134,29 @@ def main(argv=None):
             rows.append(r)
             print(f"[protocol] {case} {config}: loop {r['loop_s']:.1f} s, {r['relax_steps']} + {r['shear_steps']} "
                   f"steps, sigma*_xy/E {r['sxy']}, class {r['cls']}", flush=True)
-    md = ["| case | configuration (cumulative) | loop time s | relaxation + shear steps | σ*_xy/E | vs before | "
-          "σ*_yy/E | vs before | γ* | class |", "|---|---|---|---|---|---|---|---|---|---|"]
+        if CASES[case][1] >= 0.03 and ({"fast5", "stepped"} & set(args.configs)):
+            first = run(case, "fast5", dict(PASSES["fast5"]), args, out)
+            first["rate"] = deck_rate(first["dir"])
+            more = [first] if "fast5" in args.configs else []
+            if "stepped" in args.configs and first["gamma"] is not None:
+                more.append(run_stepped(case, first, args, out))
+            for r in more:
+                rows.append(r)
+                print(f"[protocol] {case} {r['config']}: loop {r['loop_s']:.1f} s, {r['relax_steps']} + "
+                      f"{r['shear_steps']} steps, sigma*_xy/E {r['sxy']}, class {r['cls']}", flush=True)
+    md = ["| case | configuration | loop time s | relaxation + shear steps | σ*_xy/E | vs first line | "
+          f"vs {SLOW_RATE} 1/s | σ*_yy/E | vs first line | γ* | class |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for case in args.cases:
         mine = [r for r in rows if r["case"] == case]
-        b = mine[0]
+        if not mine:
+            continue
+        b, ref = mine[0], ladder_reference(args.ladder, case)
         for r in mine:
             md.append(f"| {case} | {r['config']} | {r['loop_s']:.1f} | {r['relax_steps']} + {r['shear_steps']} | "
-                      f"{r['sxy']:.5g} | {rel(r['sxy'], b['sxy'])} | {r['syy']:.5g} | {rel(r['syy'], b['syy'])} | "
-                      f"{r['gamma']:.4g} | {r['cls']} |" if r["sxy"] is not None else
+                      f"{r['sxy']:.5g} | {rel(r['sxy'], b['sxy'])} | {rel(r['sxy'], ref)} | {r['syy']:.5g} | "
+                      f"{rel(r['syy'], b['syy'])} | {r['gamma']:.4g} | {r['cls']} |" if r["sxy"] is not None else
                       f"| {case} | {r['config']} | {r['loop_s']:.1f} | {r['relax_steps']} + {r['shear_steps']} | "
-                      f"no first drop | | | | | {r['cls']} |")
+                      f"no first drop | | | | | | {r['cls']} |")
     text = "\n".join(md) + f"\n\n{args.nprocs} MPI ranks, {time.strftime('%Y-%m-%d %H:%M')}\n"
     (out / "protocol.md").write_text(text)
     (out / "protocol.json").write_text(json.dumps(dict(date=time.strftime("%Y-%m-%d %H:%M:%S"),
