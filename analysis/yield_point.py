@@ -15,10 +15,12 @@ and the first drop is the first j with
     M_j - s_0 > thr_j      (after rising from its first value by more than the threshold)
     gamma_j > after        (past the start: the slip of frictional stress left by the relaxation)
 
-holding for `min_drop_samples` consecutive samples. The yield point is p_j, the running maximum before
-that drop: gamma* = gamma[p], sigma*_xy/E = s[p], sigma*_yy/E = mean wall sigma_yy/E at p.
+holding for `min_drop_samples` consecutive samples. With `start` (rate stepping, inputs/include/approach.lmp)
+only the samples at gamma >= start count, s_0 and the running maximum included. The yield point is p_j, the
+running maximum before that drop: gamma* = gamma[p], sigma*_xy/E = s[p], sigma*_yy/E = mean wall sigma_yy/E at p.
 
-A deck records its rule in log.lammps ('Yield rule: yield_drop D yield_floor F yield_after A', A in strain);
+A deck records its rule in log.lammps ('Yield rule: yield_drop D yield_floor F yield_after A', A in strain,
+and with rate stepping 'Yield search starts at strain S');
 yield_rule_of_case reads it back, so a case is analysed with the rule it ran with. The defaults below serve
 series without a deck rule: a 5 % drop above a floor of 10 times the noise of the early series, estimated
 as the robust scale of second differences, 1.4826*MAD(diff2)/sqrt(6) (a straight or gently curved rise has
@@ -40,8 +42,9 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 DEFAULTS = dict(drop_frac=0.05, noise_k=10.0, abs_threshold=None, noise_window=0.2, noise_min_points=8,
-                min_points=8, min_drop_samples=1, after=0.0)
+                min_points=8, min_drop_samples=1, after=0.0, start=None)
 RULE_LINE = re.compile(r"^Yield rule: yield_drop (\S+) yield_floor (\S+) yield_after (\S+)\s*$", re.M)
+START_LINE = re.compile(r"^Yield search starts at strain (\S+) ", re.M)
 
 
 @dataclass
@@ -75,7 +78,7 @@ def estimate_noise(s, window=DEFAULTS["noise_window"], min_points=DEFAULTS["nois
 def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k=DEFAULTS["noise_k"],
                abs_threshold=DEFAULTS["abs_threshold"], noise_window=DEFAULTS["noise_window"],
                noise_min_points=DEFAULTS["noise_min_points"], min_points=DEFAULTS["min_points"],
-               min_drop_samples=DEFAULTS["min_drop_samples"], after=DEFAULTS["after"]):
+               min_drop_samples=DEFAULTS["min_drop_samples"], after=DEFAULTS["after"], start=DEFAULTS["start"]):
     """First-drop yield point of sigma_xy(gamma) (rule in the module docstring), or None.
 
     gamma, sxy, syy: 1-d arrays of equal length in strain order; rows with a non-finite gamma or sxy are
@@ -96,7 +99,10 @@ def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k
     if min_drop_samples < 1:
         raise ValueError("min_drop_samples must be >= 1")
 
-    rows = np.nonzero(np.isfinite(gamma) & np.isfinite(sxy))[0]
+    usable = np.isfinite(gamma) & np.isfinite(sxy)
+    if start is not None:
+        usable &= gamma >= start
+    rows = np.nonzero(usable)[0]
     if len(rows) < max(int(min_points), 3):
         return None
     s = sxy[rows]
@@ -136,14 +142,19 @@ def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k
 
 def yield_rule_of_case(case_dir):
     """The deck's own stop rule of a case (its 'Yield rule:' line in log.lammps, the last one) as find_yield
-    parameters: {'drop_frac', 'abs_threshold', 'after'}; {} for a case sheared without shear_stop yield."""
+    parameters: {'drop_frac', 'abs_threshold', 'after'} (and 'start' for a rate-stepped shear); {} for a case
+    sheared without shear_stop yield."""
     path = Path(case_dir) / "log.lammps"
     text = path.read_text(errors="replace") if path.exists() else ""
     found = RULE_LINE.findall(text)
     if not found:
         return {}
     drop, floor, after = (float(v) for v in found[-1])
-    return {"drop_frac": drop, "abs_threshold": floor, "after": after}
+    rule = {"drop_frac": drop, "abs_threshold": floor, "after": after}
+    starts = START_LINE.findall(text)
+    if starts:
+        rule["start"] = float(starts[-1])
+    return rule
 
 
 def yield_from_series(series, **params):

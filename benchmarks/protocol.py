@@ -19,6 +19,8 @@ box to the end of its shear, in each configuration:
               0.353-like rates up to 0.7 x fast5's first-drop strain and at 0.02 1/s from there until its
               own first drop (inputs/include/approach.lmp). sigma* from the second pass, the class from
               fast5; the time is both passes'
+  relax_ke1e-6, relax_ke1e-5  (not cumulative: the preset with inplane and the window) the converged
+              relaxation's kinetic-energy bound 10x and 100x looser (relax_tol_ke; the deck's is 1e-7)
 
 Reported per case and configuration: wall time (LAMMPS loop time, all runs), relaxation and shear steps,
 sigma*_xy/E, sigma*_yy/E, gamma* and the class, with sigma*_xy's and sigma*_yy's change against `before`, and
@@ -47,7 +49,9 @@ FAST = 5                # fast5's factor on the fast deck's dislocation speed
 SLOW_RATE = 0.02        # the stepped pass's rate [1/s] (rate ladder: within 0.1 % of 0.01 1/s at alpha 0.93, mu 0.1)
 KAPPA = 0.7             # approach strain / fast5's first-drop strain (the ladder's slow first drops: >= 0.79)
 # from scratch after `+window`, without the damped relaxation
-PASSES = {"fast5": dict(integrator="inplane", post_yield_fast=0.03, v_core=0.52 * FAST, peierls_samples=5)}
+PASSES = {"fast5": dict(integrator="inplane", post_yield_fast=0.03, v_core=0.52 * FAST, peierls_samples=5),
+          "relax_ke1e-6": dict(integrator="inplane", post_yield_fast=0.03, relax_tol_ke=1e-6),
+          "relax_ke1e-5": dict(integrator="inplane", post_yield_fast=0.03, relax_tol_ke=1e-5)}
 
 
 def run(case, config, settings, args, out):
@@ -118,6 +122,7 @@ def main(argv=None):
     ap.add_argument("--configs", nargs="+", choices=names, default=names,
                     help="configurations to run (each of CONFIGS still adds the earlier ones' settings)")
     ap.add_argument("--ladder", help="analysis.rate_study output with the cases at 0.02 1/s (the reference)")
+    ap.add_argument("--fast-relax-tol-ke", type=float, help="relax_tol_ke of fast5 (and so of stepped)")
     ap.add_argument("--outdir", default=str(ROOT / "runs" / "protocol"))
     args = ap.parse_args(argv)
     out = Path(args.outdir).resolve()
@@ -134,8 +139,16 @@ def main(argv=None):
             rows.append(r)
             print(f"[protocol] {case} {config}: loop {r['loop_s']:.1f} s, {r['relax_steps']} + {r['shear_steps']} "
                   f"steps, sigma*_xy/E {r['sxy']}, class {r['cls']}", flush=True)
+        for name in (n for n in PASSES if n != "fast5" and n in args.configs):
+            r = run(case, name, dict(PASSES[name]), args, out)
+            rows.append(r)
+            print(f"[protocol] {case} {name}: loop {r['loop_s']:.1f} s, {r['relax_steps']} + {r['shear_steps']} "
+                  f"steps, sigma*_xy/E {r['sxy']}, class {r['cls']}", flush=True)
         if CASES[case][1] >= 0.03 and ({"fast5", "stepped"} & set(args.configs)):
-            first = run(case, "fast5", dict(PASSES["fast5"]), args, out)
+            fast = dict(PASSES["fast5"])
+            if args.fast_relax_tol_ke is not None:
+                fast["relax_tol_ke"] = args.fast_relax_tol_ke
+            first = run(case, "fast5", fast, args, out)
             first["rate"] = deck_rate(first["dir"])
             more = [first] if "fast5" in args.configs else []
             if "stepped" in args.configs and first["gamma"] is not None:

@@ -114,6 +114,25 @@ def test_approach_moves_the_wall_as_prescribed(relaxed, tmp_path):
     assert s["step"][-1] < 0.8 * steps_at_rate
 
 
+def test_approach_starts_the_yield_rule_after_the_turn(relaxed, tmp_path):
+    """With shear_stop yield the stop rule is defined once the shear is at `rate` (the turn's dip cannot
+    stop it), and the log tells the analysis where the yield search starts."""
+    from analysis.yield_point import yield_rule_of_case
+    x_strain = 0.008
+    run_case(tmp_path, resume="relaxed", restart_file=relaxed / "relaxed.restart", shear_ramp=0.002,
+             approach_rate=2.0, approach_strain=x_strain, shear_stop="yield", post_yield=0.002,
+             **dict(CASE, strain=0.03))
+    log = (tmp_path / "log.lammps").read_text()
+    assert f"Yield search starts at strain {x_strain} " in log
+    assert yield_rule_of_case(tmp_path)["start"] == x_strain
+    # the approach ran as a run of its own up to the end of the turn, before fix stop_after_yield was defined
+    end = int(log.split(f"Yield search starts at strain {x_strain} (step ")[1].split(",")[0])
+    assert f"\nrun {end} upto" in log
+    assert log.index(f"\nrun {end} upto") < log.rindex("fix stop_after_yield all halt")
+    s = read_series(tmp_path / "shear.csv")
+    assert s["gamma"][-1] > x_strain
+
+
 def test_ramp_lowers_the_start_transient(relaxed, tmp_path):
     """The wall's velocity jump launches an elastic wave that the bottom wall feels as a stress jump; over
     the first strain 1e-3 the ramped start's top-bottom wall stress difference is smaller."""

@@ -198,3 +198,29 @@ def test_real_run_yield(real_case):
     rep = json.loads(proc.stdout)
     assert rep["yield"]["index"] == yp.index and rep["yield"]["sxy"] == yp.sxy
     assert rep["yield"]["step"] == int(series["step"][yp.index])
+
+
+def test_start_ignores_the_dip_of_a_rate_step():
+    """Rate stepping: the turn to the slow rate lowers the damping part of sigma_xy, a dip larger than the
+    threshold. With start at the strain where the slow rate is reached, the samples before it (the dip's
+    maximum included) do not count and the later first drop is found; without it the dip reads as the yield."""
+    gamma = np.linspace(0, 0.03, N)
+    i = np.arange(N)
+    s = 1e-3 * gamma / 0.03 + 1e-4                          # elastic loading
+    s = np.where((i >= 100) & (i < 104), s - 2e-5 * (i - 100) / 4, s)    # the turn: a 2e-5 dip over 4 samples
+    s = np.where(i >= 104, s - 2e-5, s)
+    s = np.where(i > 300, s[300] * 0.9, s)                  # the real first drop after sample 300
+    dip = find_yield(gamma, s, drop_frac=0.002, abs_threshold=1e-7)
+    assert dip is not None and dip.index < 110
+    yp = find_yield(gamma, s, drop_frac=0.002, abs_threshold=1e-7, start=gamma[120])
+    assert yp is not None and yp.index == 300 and yp.drop_index == 301
+
+
+def test_rule_of_a_rate_stepped_case_has_its_start(tmp_path):
+    from analysis.yield_point import yield_rule_of_case
+    (tmp_path / "log.lammps").write_text(
+        'print "Yield search starts at strain ${approach_strain} (step ${approach_end}, rate stepping)"\n'
+        "Yield search starts at strain 0.0190531 (step 8261, rate stepping)\n"
+        "Yield rule: yield_drop 0.002 yield_floor 1e-7 yield_after 6.3e-05\n")
+    assert yield_rule_of_case(tmp_path) == {"drop_frac": 0.002, "abs_threshold": 1e-7, "after": 6.3e-05,
+                                            "start": 0.0190531}
