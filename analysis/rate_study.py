@@ -150,6 +150,15 @@ def stepping_name(alpha, mu, slow, fast, kappa):
     return f"{case_name(alpha, mu, slow)}_from{fmt_num(fast)}_k{fmt_num(kappa)}"
 
 
+def stepped_pass(fast_rate, gamma_fast, slow, kappa, relaxed_restart):
+    """Deck variables of a rate-stepped second pass on a fast pass's relaxed crystal: fast_rate up to kappa
+    times the fast first-drop strain gamma_fast, then `slow` until its own first drop (5e-4 past it, capped
+    0.01 past gamma_fast)."""
+    return dict(rate=fmt_num(slow), approach_rate=f"{float(fast_rate):.6g}",
+                approach_strain=f"{kappa * gamma_fast:.6g}", post_yield="5e-4", strain=f"{gamma_fast + 0.01:.6g}",
+                resume="relaxed", restart_file=str(relaxed_restart))
+
+
 def stepping_cases(out, alphas, mus, fast, slow, kappa):
     """Rate-stepped shears of the fast cases' relaxed crystals (their fast first drop sets the approach)."""
     out = Path(out).resolve()
@@ -159,11 +168,10 @@ def stepping_cases(out, alphas, mus, fast, slow, kappa):
             res = case_result(out / case_name(a, m, fast))
             if res is None or res["yield"] is None:
                 raise SystemExit(f"rate_study stepping: {case_name(a, m, fast)} has no finished first drop")
-            approach = kappa * res["yield"].gamma
             name = stepping_name(a, m, slow, fast, kappa)
-            v = dict(RULE, alpha=fmt_num(a), mu=fmt_num(m), rate=fmt_num(slow), approach_rate=fmt_num(fast),
-                     approach_strain=f"{approach:.6g}", post_yield="5e-4", strain=f"{res['yield'].gamma + 0.01:.6g}",
-                     resume="relaxed", restart_file=str(out / case_name(a, m, fast) / "relaxed.restart"))
+            v = dict(RULE, alpha=fmt_num(a), mu=fmt_num(m),
+                     **stepped_pass(fast, res["yield"].gamma, slow, kappa,
+                                    out / case_name(a, m, fast) / "relaxed.restart"))
             cases.append({"name": name, "dir": str(out / name), "deck": str(DECK_FAST), "preset": "rate_study",
                           "variables": v})
     return cases

@@ -34,7 +34,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis.lammps_log import loop_time  # noqa: E402
+from analysis.lammps_log import deck_parameters, loop_time  # noqa: E402
+from analysis.rate_study import case_name, case_result, stepped_pass  # noqa: E402
 from analysis.lammps_run import ROOT, run_lammps  # noqa: E402
 from analysis.sweep.presets import make_case  # noqa: E402
 from analysis.sweep.results import summarize_case  # noqa: E402
@@ -79,14 +80,12 @@ def run_stepped(case, first, args, out):
     """The stepped second pass on `first`'s (fast5's) relaxed crystal: a row with both passes' time."""
     alpha, mu = CASES[case]
     name = f"{case}_stepped"
-    variables = dict(make_case(out, alpha, mu, "paper")["variables"])
-    variables.update(rate=str(SLOW_RATE), approach_rate=f"{float(first['rate']):.6g}",
-                     approach_strain=f"{KAPPA * first['gamma']:.6g}", post_yield="5e-4",
-                     strain=f"{first['gamma'] + 0.01:.6g}", resume="relaxed",
-                     restart_file=str(Path(first["dir"]) / "relaxed.restart"), outdir=str(out / name))
+    spec = make_case(out, alpha, mu, "paper")
+    variables = dict(spec["variables"], outdir=str(out / name),
+                     **stepped_pass(first["rate"], first["gamma"], SLOW_RATE, KAPPA,
+                                    Path(first["dir"]) / "relaxed.restart"))
     t0 = time.time()
-    run_lammps(make_case(out, alpha, mu, "paper")["deck"], variables=variables, nprocs=args.nprocs,
-               extra_args=("-log", "none"))
+    run_lammps(spec["deck"], variables=variables, nprocs=args.nprocs, extra_args=("-log", "none"))
     wall = time.time() - t0
     s = summarize_case(out / name)
     y = s["results"]["yield"] or {}
@@ -98,7 +97,6 @@ def run_stepped(case, first, args, out):
 
 def ladder_reference(ladder, case):
     """sigma*_xy/E of the case sheared at SLOW_RATE in an analysis.rate_study output, or None."""
-    from analysis.rate_study import case_name, case_result
     alpha, mu = CASES[case]
     res = case_result(Path(ladder) / case_name(alpha, mu, SLOW_RATE)) if ladder else None
     return res["yield"].sxy if res and res["yield"] else None
@@ -106,8 +104,12 @@ def ladder_reference(ladder, case):
 
 def deck_rate(case_dir):
     """The shear rate a case's deck ran at (its log's parameters)."""
-    from analysis.lammps_log import deck_parameters
     return deck_parameters(Path(case_dir) / "log.lammps")["rate"]
+
+
+def report(r):
+    print(f"[protocol] {r['case']} {r['config']}: loop {r['loop_s']:.1f} s, {r['relax_steps']} + {r['shear_steps']} "
+          f"steps, sigma*_xy/E {r['sxy']}, class {r['cls']}", flush=True)
 
 
 def rel(a, b):
@@ -137,13 +139,11 @@ def main(argv=None):
             r = run(case, config, dict(settings), args, out)
             base = base or r
             rows.append(r)
-            print(f"[protocol] {case} {config}: loop {r['loop_s']:.1f} s, {r['relax_steps']} + {r['shear_steps']} "
-                  f"steps, sigma*_xy/E {r['sxy']}, class {r['cls']}", flush=True)
+            report(r)
         for name in (n for n in PASSES if n != "fast5" and n in args.configs):
             r = run(case, name, dict(PASSES[name]), args, out)
             rows.append(r)
-            print(f"[protocol] {case} {name}: loop {r['loop_s']:.1f} s, {r['relax_steps']} + {r['shear_steps']} "
-                  f"steps, sigma*_xy/E {r['sxy']}, class {r['cls']}", flush=True)
+            report(r)
         if CASES[case][1] >= 0.03 and ({"fast5", "stepped"} & set(args.configs)):
             fast = dict(PASSES["fast5"])
             if args.fast_relax_tol_ke is not None:
@@ -155,8 +155,7 @@ def main(argv=None):
                 more.append(run_stepped(case, first, args, out))
             for r in more:
                 rows.append(r)
-                print(f"[protocol] {case} {r['config']}: loop {r['loop_s']:.1f} s, {r['relax_steps']} + "
-                      f"{r['shear_steps']} steps, sigma*_xy/E {r['sxy']}, class {r['cls']}", flush=True)
+                report(r)
     md = ["| case | configuration | loop time s | relaxation + shear steps | σ*_xy/E | vs first line | "
           f"vs {SLOW_RATE} 1/s | σ*_yy/E | vs first line | γ* | class |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for case in args.cases:
