@@ -36,6 +36,7 @@ from .series import read_series, wall_mean
 from .sweep.cases import read_done
 from .sweep.presets import CLASSIFY_WINDOW, DECK_FAST, fmt_num
 from .sweep.runner import run_cases
+from .sweep.second_pass import stepped_pass
 from .yield_point import find_yield, yield_rule_of_case
 
 ALPHAS = (0.91, 0.93, 0.95, 0.97, 0.99)
@@ -148,15 +149,6 @@ def table(out, csv_path=None, alphas=ALPHAS, mus=MUS, rates=RATES):
 
 def stepping_name(alpha, mu, slow, fast, kappa):
     return f"{case_name(alpha, mu, slow)}_from{fmt_num(fast)}_k{fmt_num(kappa)}"
-
-
-def stepped_pass(fast_rate, gamma_fast, slow, kappa, relaxed_restart):
-    """Deck variables of a rate-stepped second pass on a fast pass's relaxed crystal: fast_rate up to kappa
-    times the fast first-drop strain gamma_fast, then `slow` until its own first drop (5e-4 past it, capped
-    0.01 past gamma_fast)."""
-    return dict(rate=fmt_num(slow), approach_rate=f"{float(fast_rate):.6g}",
-                approach_strain=f"{kappa * gamma_fast:.6g}", post_yield="5e-4", strain=f"{gamma_fast + 0.01:.6g}",
-                resume="relaxed", restart_file=str(relaxed_restart))
 
 
 def stepping_cases(out, alphas, mus, fast, slow, kappa):

@@ -88,11 +88,20 @@ def wall_mean(series):
 
 
 def gamma_at_step(step, series):
-    """Shear strain at a timestep (e.g. of a dump frame) from the linear step -> gamma map of a shear
-    series (gamma = rate*dt*(step - step0)); None if the series has fewer than two distinct steps."""
+    """Shear strain at a timestep (e.g. of a dump frame or a restart file) from a shear series: interpolated
+    between its rows (the strain is not linear in the step during a smooth start or a rate step), extrapolated
+    from the last two distinct rows beyond them; None if the series has fewer than two distinct steps."""
     if series is None or len(series) < 2:
         return None
     s, g = np.asarray(series["step"], float), np.asarray(series["gamma"], float)
-    if s[-1] == s[0]:
+    keep = np.r_[np.diff(s) > 0, True]      # a resumed series repeats its restart step: keep the last row
+    s, g = s[keep], g[keep]
+    if len(s) < 2:
         return None
-    return float(g[0] + (g[-1] - g[0]) / (s[-1] - s[0]) * (step - s[0]))
+    if step <= s[0]:
+        k = 0
+    elif step >= s[-1]:
+        k = len(s) - 2
+    else:
+        return float(np.interp(step, s, g))
+    return float(g[k] + (g[k + 1] - g[k]) / (s[k + 1] - s[k]) * (step - s[k]))

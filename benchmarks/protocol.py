@@ -35,7 +35,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis.lammps_log import deck_parameters, loop_time  # noqa: E402
-from analysis.rate_study import case_name, case_result, stepped_pass  # noqa: E402
+from analysis.rate_study import case_name, case_result  # noqa: E402
+from analysis.sweep.second_pass import stepped_pass  # noqa: E402
 from analysis.lammps_run import ROOT, run_lammps  # noqa: E402
 from analysis.sweep.presets import make_case  # noqa: E402
 from analysis.sweep.results import summarize_case  # noqa: E402

@@ -10,6 +10,9 @@ from pathlib import Path
 from ..files import write_json_atomic
 from ..lammps_run import lmp_binary, plugin_path
 
+# a case's rate-stepped second pass lives in this subdirectory of the case (analysis.sweep.second_pass)
+PASS2_DIR = "pass2"
+
 
 def read_done(case_dir):
     """done.json as a dict if the case is complete (status 'complete'), else None."""
@@ -49,7 +52,8 @@ def restart_readable(path, timeout=300):
 
 def prepare_case(case, log=print):
     """Make an unfinished case ready to launch. Returns the variables to run it with (adds resume/restart_file
-    for a resumable one). Cleans a case directory that cannot be resumed."""
+    for a resumable one). Cleans a case directory that cannot be resumed. A case dict's 'seed_files' (paths)
+    are copied into a directory that starts from scratch (a second pass starts from its first pass's files)."""
     cdir = Path(case["dir"])
     variables = dict(case["variables"])
     record = {k: case[k] for k in ("name", "preset", "deck", "variables")}
@@ -81,6 +85,9 @@ def prepare_case(case, log=print):
                 log(f"sweep: {case['name']}: interrupted before any readable restart; rerunning from scratch")
             shutil.rmtree(cdir)
     cdir.mkdir(parents=True, exist_ok=True)
+    for src in case.get("seed_files", ()):
+        if not (cdir / Path(src).name).exists():
+            shutil.copy2(src, cdir)
     write_json_atomic(record, cdir / "case.json")
     variables["outdir"] = str(cdir)
     variables["plugin"] = plugin_path()

@@ -12,7 +12,8 @@ from .cases import case_dirs, is_finished
 from .muc import muc_for_alpha
 from .presets import PRESETS, grid_cases, preset_variables
 from .results import aggregate, markdown_table, muc_from_grid, read_results
-from .runner import SweepInterrupted, run_cases
+from .runner import SweepInterrupted
+from .second_pass import run_two_pass
 
 
 def parse_set(items):
@@ -37,14 +38,15 @@ def cmd_run(args):
           file=sys.stderr)
     t0 = time.time()
     try:
-        res = run_cases(cases, nprocs=args.np, partitions=args.partitions, progress=not args.no_progress,
-                        max_launches=args.max_launches, prune_restarts=not args.keep_restarts,
-                        launcher=args.launcher)
+        res = run_two_pass(cases, nprocs=args.np, partitions=args.partitions, progress=not args.no_progress,
+                           max_launches=args.max_launches, prune_restarts=not args.keep_restarts,
+                           launcher=args.launcher)
     except SweepInterrupted as exc:
         print(f"sweep: interrupted ({exc}); rerun the same command to resume", file=sys.stderr)
         return 143
     elapsed = time.time() - t0
-    print(f"sweep: {len(res['finished'])}/{len(cases)} cases finished, {len(res['failed'])} failed, "
+    second = f", {len(res['second'])} second pass(es)" if "second" in res else ""
+    print(f"sweep: {len(res['finished'])}/{len(cases)} cases finished{second}, {len(res['failed'])} failed, "
           f"{res['launches']} launch(es), {elapsed:.1f} s", file=sys.stderr)
     if not args.no_aggregate:
         path, rows = aggregate(args.out)
@@ -67,8 +69,8 @@ def cmd_study(args):
     def stage(name, cases):
         print(f"study: {name}: {len(cases)} cases", file=sys.stderr)
         t0 = time.time()
-        res = run_cases(cases, nprocs=args.np, partitions=args.partitions, progress=not args.no_progress,
-                        launcher=args.launcher)
+        res = run_two_pass(cases, nprocs=args.np, partitions=args.partitions, progress=not args.no_progress,
+                           launcher=args.launcher)
         report["stages"][name] = dict(cases=len(cases), finished=len(res["finished"]), failed=sorted(res["failed"]),
                                       wall_s=round(time.time() - t0, 1))
         write_json_atomic(report, out / "study.json")

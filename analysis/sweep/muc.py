@@ -7,7 +7,7 @@ from ..files import write_json_atomic
 from .cases import is_finished
 from .presets import fmt_num, make_case
 from .results import ensure_summary
-from .runner import run_cases
+from .second_pass import run_two_pass
 
 
 def find_muc(evaluate, lo, hi, tol, per_round=1, max_rounds=30):
@@ -59,10 +59,10 @@ def find_muc(evaluate, lo, hi, tol, per_round=1, max_rounds=30):
 
 def muc_for_alpha(alpha, lo, hi, tol, preset, out, nprocs=2, partitions=2, overrides=None, progress=True,
                   launcher=None):
-    """find_muc with real cases (run through run_cases, finished ones reused) at one alpha."""
+    """find_muc with real cases (run through run_two_pass, finished ones reused) at one alpha."""
     def evaluate(mus):
         cases = [make_case(out, alpha, m, preset, overrides) for m in mus]
-        run_cases(cases, nprocs=nprocs, partitions=partitions, progress=progress, launcher=launcher)
+        run_two_pass(cases, nprocs=nprocs, partitions=partitions, progress=progress, launcher=launcher)
         res = {}
         for m, c in zip(mus, cases):
             if is_finished(c["dir"]):

@@ -22,6 +22,12 @@ CROSSOVER_RATE = 3e-3
 # strain sheared after the first drop at mu >= 0.03, for the glide/breakage classifier: 0.03 gives the class
 # of 0.05 on all 75 finished paper-size cases, 0.02 changes two near mu_c (analysis.window_study, docs/accuracy-vs-cost.md)
 CLASSIFY_WINDOW = 0.03
+# the 'paper-stepped' preset at mu >= 0.03 (docs/accuracy-vs-cost.md 5.12): pass 1 at 5x the fast deck's rate
+# (class and fast first drop), a glide case's pass 2 rate-stepped to 0.02/s from kappa times the fast first-drop
+# strain (the slow first drops came at >= 0.79 of the fast one in the rate ladder, section 5.7)
+STEPPED_FAST_RATE = 0.353
+STEPPED_SLOW_RATE = 0.02
+STEPPED_KAPPA = 0.7
 
 
 # ---- presets ------------------------------------------------------------------------------------------
@@ -40,6 +46,17 @@ PRESETS = {
         alphas=(0.93, 0.97), mus=(0.0, 0.3),
         study=dict(control_alphas=(0.93,), control_mus=(0.3,), muc_tol=0.15),
         about="Nx=12, Ny=8 (100 particles), rate 0.5/s, 3000 relaxation steps at most; seconds per case",
+    ),
+    # for tests of the two-pass protocol (analysis.sweep.second_pass): 'tiny' with a ramped start, a fine
+    # checkpoint interval and a second pass at a fifth of the rate
+    "tiny-stepped": dict(
+        deck=lambda: DECK_MAIN,
+        variables=dict(Nx=12, Ny=8, relax_steps=3000, relax_stop="converged", relax_min=1000, rate=0.5,
+                       shear_ramp=0.005, strain=0.06, shear_stop="yield", post_yield=0.02, out_every=50,
+                       snap_strain=0.02, restart_every=200),
+        second_pass=dict(rate=0.1, kappa=0.7, classes=("glide",), restart_every=400),
+        alphas=(0.93,), mus=(0.03, 0.1),
+        about="'tiny' in two passes: 0.5/s, a glide case's first drop again at 0.1/s; seconds per case",
     ),
     # the full grid in about an hour on 2 cores (docs/sweeps.md: cost model). Built on inputs/in.fast.lmp
     # (the recommended fast protocol, docs/accuracy-vs-cost.md) when it exists: its timestep, model (pair
@@ -83,6 +100,24 @@ PRESETS = {
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
         about="Nx=150, Ny=60 (9030 particles), the fast protocol (inputs/in.fast.lmp) with the rate set per "
               f"regime (mu <= 3e-3: {SMALL_MU_RATE}/s, mu = 0.01: {CROSSOVER_RATE}/s), shear until after the first drop",
+    ),
+    # the 'paper' study in two passes at mu >= 0.03 (analysis.sweep.second_pass): pass 1 at STEPPED_FAST_RATE
+    # with the classifier's window and a checkpoint every 1000 steps; a glide case's first drop is then
+    # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation stops at a
+    # 100x looser kinetic-energy bound (relax_tol_ke 1e-5, docs/accuracy-vs-cost.md 5.5). The small-mu
+    # regimes are those of 'paper' (one pass).
+    "paper-stepped": dict(
+        deck=lambda: DECK_FAST,
+        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=1e-5,
+                       rate=STEPPED_FAST_RATE, post_yield=CLASSIFY_WINDOW, snap_strain=0.01, restart_every=1000),
+        regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000))
+                      for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
+        second_pass=dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA, classes=("glide",), restart_every=10000),
+        alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
+        study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
+        about=f"the 'paper' preset with relax_tol_ke 1e-5 and, at mu >= 0.03, two passes: {STEPPED_FAST_RATE}/s "
+              f"for the class, a glide case's first drop again at {STEPPED_SLOW_RATE}/s from {STEPPED_KAPPA} of "
+              "the fast first-drop strain on",
     ),
     # the paper's literal protocol (deck defaults); for clusters
     "paper-literal": dict(
@@ -129,21 +164,27 @@ def case_name(alpha, mu, dislocation="yes"):
 def make_case(out, alpha, mu, preset, overrides=None, dislocation="yes"):
     """One case of a sweep: {'name', 'dir', 'deck', 'variables'} (variables as strings, without outdir).
     A preset's 'regimes' ((mu_max, variables), ...) add the variables of the first regime with mu <= mu_max
-    to a case with a dislocation; overrides win over both."""
+    to a case with a dislocation; overrides win over both. A case in no regime of a preset with a
+    'second_pass' carries that spec (and keeps its checkpoints for it, analysis.sweep.second_pass)."""
     deck, variables = preset_variables(preset)
     variables = dict(variables)
+    second = PRESETS[preset].get("second_pass")
     if dislocation == "yes":
         for mu_max, extra in PRESETS[preset].get("regimes", ()):
             if float(mu) <= mu_max:
                 variables.update(extra)
+                second = None
                 break
     variables.update(overrides or {})
     variables.update(alpha=fmt_num(alpha), mu=fmt_num(mu))
     if dislocation != "yes":
         variables["dislocation"] = dislocation
     name = case_name(alpha, mu, dislocation)
-    return {"name": name, "dir": str(Path(out).resolve() / name), "deck": str(deck), "preset": preset,
+    case = {"name": name, "dir": str(Path(out).resolve() / name), "deck": str(deck), "preset": preset,
             "variables": {k: str(v) for k, v in variables.items()}}
+    if second:
+        case.update(second_pass=second, keep_restarts=True)
+    return case
 
 
 def grid_cases(out, preset, alphas=None, mus=None, overrides=None, dislocation="yes"):

@@ -13,7 +13,7 @@ from ..files import json_safe, read_json, source_digest, write_json_atomic, writ
 from ..lammps_log import loop_time
 from ..series import read_series, wall_mean
 from ..yield_point import DEFAULTS as YIELD_DEFAULTS, find_yield
-from .cases import case_dirs, is_finished
+from .cases import PASS2_DIR, case_dirs, is_finished, restart_step
 
 
 def summarize_case(case_dir, **thresholds):
@@ -49,7 +49,7 @@ def ensure_summary(case_dir, **thresholds):
     return summarize_case(case_dir, **thresholds)
 
 
-CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate", "sigma_xy_star_over_E",
+CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate", "yield_rate", "sigma_xy_star_over_E",
                "sigma_yy_star_over_E", "ratio", "gamma_star", "sigma_xy_max_over_E", "Zbar_start", "Zbar_at_0.13", "Zbar_end",
                "gamma_end", "dZbar_max", "dZ_per_column", "psi6_drop_per_column", "psi6_relaxed", "psi6_end", "class", "wall_time_s", "ranks",
                "relax_steps", "shear_steps", "drop_over_E", "drop_over_noise", "sigma_xy_star_drop1pct",
@@ -57,12 +57,32 @@ CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate
 ALT_DROP_FRACS = (0.01, 0.05)   # the rule's drop fraction changed, other parameters kept: the choice's effect
 
 
+def _yield_columns(case_dir, s):
+    """The first-drop columns of a case (its summary s): sigma*, gamma*, the drop and the rule's variants."""
+    y = s["results"]["yield"]
+    sxy = y["sxy"] if y else None
+    syy = y["syy"] if y else None
+    alt = {}
+    shear = read_series(Path(case_dir) / "shear.csv")
+    for frac in ALT_DROP_FRACS:
+        rule = {k: v for k, v in dict(s.get("yield_rule") or {}, drop_frac=frac).items() if k in YIELD_DEFAULTS}
+        yp = find_yield(shear["gamma"], wall_mean(shear)[0], None, **rule)
+        alt[frac] = yp.sxy if yp else None
+    return {"sigma_xy_star_over_E": sxy, "sigma_yy_star_over_E": syy,
+            "ratio": (sxy / syy) if (sxy is not None and syy) else None,
+            "gamma_star": y["gamma"] if y else None,
+            "drop_over_E": y.get("drop") if y else None, "drop_over_noise": y.get("drop_over_noise") if y else None,
+            "sigma_xy_star_drop1pct": alt[0.01], "sigma_xy_star_drop5pct": alt[0.05]}
+
+
 def case_row(case_dir, **thresholds):
-    """One CSV row (dict) of a finished case."""
+    """One CSV row (dict) of a finished case. With a finished second pass (OUT/<case>/pass2,
+    analysis.sweep.second_pass) the first-drop columns are the second pass's and yield_rate is its rate
+    (unless it found no first drop within its cap: then they stay the first pass's, at its rate); the class
+    and the structure are the first pass's; wall time and shear steps are those of both passes."""
     s = ensure_summary(case_dir, **thresholds)
     p, r, sw = s["parameters"], s["results"], s["sweep"]
     variables = (sw.get("case") or {}).get("variables", {})
-    y = r["yield"]
 
     def par(key, cast=float):
         v = p.get(key, variables.get(key))
@@ -73,22 +93,13 @@ def case_row(case_dir, **thresholds):
         except (TypeError, ValueError):
             return v
 
-    sxy = y["sxy"] if y else None
-    syy = y["syy"] if y else None
     done = s.get("done") or {}
-    alt = {}
-    shear = read_series(Path(case_dir) / "shear.csv")
-    for frac in ALT_DROP_FRACS:
-        rule = {k: v for k, v in dict(s.get("yield_rule") or {}, drop_frac=frac).items() if k in YIELD_DEFAULTS}
-        yp = find_yield(shear["gamma"], wall_mean(shear)[0], None, **rule)
-        alt[frac] = yp.sxy if yp else None
-    return {
+    row = {
         "case": Path(case_dir).name, "alpha": par("alpha"), "mu": par("mu"),
         "dislocation": p.get("dislocation", variables.get("dislocation", "yes")),
         "Nx": par("Nx", int), "Ny": par("Ny", int), "natoms": par("natoms", int) or sw.get("natoms"), "rate": par("rate"),
-        "sigma_xy_star_over_E": sxy, "sigma_yy_star_over_E": syy,
-        "ratio": (sxy / syy) if (sxy is not None and syy) else None,
-        "gamma_star": y["gamma"] if y else None,
+        "yield_rate": par("rate"),
+        **_yield_columns(case_dir, s),
         "sigma_xy_max_over_E": sw.get("sxy_max"),
         "Zbar_start": sw.get("Zbar_start"), "Zbar_at_0.13": sw.get("Zbar_at_0p13"), "Zbar_end": sw.get("Zbar_end"),
         "gamma_end": sw.get("gamma_end"), "dZbar_max": sw.get("dz_max"),
@@ -96,9 +107,20 @@ def case_row(case_dir, **thresholds):
         "psi6_relaxed": (sw.get("psi6_relaxed") or {}).get("local"), "psi6_end": (sw.get("psi6_end") or {}).get("local"),
         "class": sw.get("class"), "wall_time_s": sw.get("wall_time_s"), "ranks": sw.get("ranks"),
         "relax_steps": done.get("relax_steps"), "shear_steps": done.get("shear_steps"),
-        "drop_over_E": y.get("drop") if y else None, "drop_over_noise": y.get("drop_over_noise") if y else None,
-        "sigma_xy_star_drop1pct": alt[0.01], "sigma_xy_star_drop5pct": alt[0.05],
     }
+    second = Path(case_dir) / PASS2_DIR
+    if is_finished(second):
+        s2 = ensure_summary(second)
+        v2 = (s2["sweep"].get("case") or {}).get("variables", {})
+        if s2["results"]["yield"] is not None:   # else no slow first drop within its cap: pass 1's stays
+            row.update(_yield_columns(second, s2), yield_rate=float(v2["rate"]))
+        # pass 2's step counter continues from its checkpoint's step (0 from the relaxed crystal)
+        steps2 = (s2.get("done") or {}).get("shear_steps")
+        if row["shear_steps"] is not None and steps2 is not None:
+            row["shear_steps"] += steps2 - (restart_step(v2["restart_file"]) if v2.get("resume") == "yes" else 0)
+        if row["wall_time_s"] is not None and s2["sweep"].get("wall_time_s") is not None:
+            row["wall_time_s"] += s2["sweep"]["wall_time_s"]
+    return row
 
 
 def _fmt_cell(v):

@@ -85,9 +85,10 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
                     if bar is not None:
                         bar.update(1)
                 if summarize and c["name"] not in summarized:
-                    if prune_restarts:
+                    if prune_restarts and not c.get("keep_restarts"):
                         # the case is complete (done.json is the deck's last write): its intermediate
-                        # restart files are no longer needed (final.restart stays)
+                        # restart files are no longer needed (final.restart stays), unless a second pass
+                        # starts from one (analysis.sweep.second_pass prunes them then)
                         for r in Path(c["dir"]).glob("shear.*.restart"):
                             r.unlink(missing_ok=True)
                     try:

@@ -15,7 +15,7 @@ LAYERS = {
     "readers": ("atom_types", "files", "series", "dump", "lammps_log", "lammps_run", "force_law", "generator"),
     "measures": ("core", "hexatic", "yield_point", "coordination", "classify", "glide"),
     "results": ("case_summary", "sweep.presets", "sweep.cases", "sweep.launch", "sweep.results", "sweep.runner",
-                "sweep.muc", "claims", "rate_study", "glide_study", "window_study", "grid_tables"),
+                "sweep.second_pass", "sweep.muc", "claims", "rate_study", "glide_study", "window_study", "grid_tables"),
     "figures": ("plots", "sweep_figures", "discs", "figures_paper", "animate"),
     "cli": ("sweep.cli", "sweep.__main__"),
 }

@@ -26,6 +26,14 @@ def test_series(tmp_path):
     assert np.allclose(sxy, [2e-4, 3e-4]) and np.allclose(syy, [0.03, 0.03])
     assert read_series_dict(f)["Zbar"][1] == 5.9
     assert gamma_at_step(300, s) == pytest.approx(0.002)
+    # a smooth start: the strain is quadratic in the step at first, so a frame's strain is interpolated
+    # between rows, not read off the end-to-end line; a resumed series repeats its restart step
+    steps = [0, 100, 200, 300, 300, 400]
+    gammas = [0.0, 0.0001, 0.0004, 0.0009, 0.0009, 0.0019]
+    ramp = {"step": np.array(steps), "gamma": np.array(gammas)}
+    assert gamma_at_step(150, ramp) == pytest.approx(0.00025)
+    assert gamma_at_step(300, ramp) == pytest.approx(0.0009)
+    assert gamma_at_step(500, ramp) == pytest.approx(0.0029)
     (tmp_path / "bad.csv").write_text("step,gamma\n1,2\n")
     with pytest.raises(SeriesError, match="missing column"):
         read_series(tmp_path / "bad.csv")

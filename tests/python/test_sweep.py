@@ -397,7 +397,7 @@ def test_muc_with_mocked_case_runner(tmp_path, monkeypatch):
             (d / "done.json").write_text(json.dumps({"status": "complete"}))
             (d / "summary.json").write_text(json.dumps({"sweep": {"class": "glide" if mu < muc_true else "breakage"}}))
         return {"finished": [c["name"] for c in cases], "failed": {}, "launches": 1}
-    monkeypatch.setattr(muc, "run_cases", fake_run_cases)
+    monkeypatch.setattr(muc, "run_two_pass", fake_run_cases)
     monkeypatch.setattr(muc, "ensure_summary", lambda d, **kw: json.loads((Path(d) / "summary.json").read_text()))
     r = muc.muc_for_alpha(0.95, 0.0, 1.0, 0.05, "tiny", tmp_path, nprocs=2, partitions=2, progress=False)
     assert r["status"] == "bracketed" and r["lo"] < muc_true <= r["hi"] and r["uncertainty"] <= 0.05

@@ -1,0 +1,149 @@
+"""The two-pass protocol (analysis.sweep.second_pass) on the 'tiny-stepped' preset: pass 2 continues pass 1's
+shear from a checkpoint before the rate-stepping turn, so both series agree up to the turn and pass 2 shears
+at the slow rate after it; the results row takes the slow first drop and the fast class; a rerun changes
+nothing; the deck refuses a checkpoint past the turn; the paper-stepped preset gives a second pass to the
+mu >= 0.03 cases only."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from analysis.lammps_run import ROOT, run_lammps
+from analysis.series import read_series, wall_mean
+from analysis.sweep.cases import PASS2_DIR, restart_step
+from analysis.sweep.presets import (PRESETS, STEPPED_FAST_RATE, STEPPED_KAPPA, STEPPED_SLOW_RATE, grid_cases,
+                                    make_case)
+from analysis.sweep.results import read_results
+from analysis.sweep.second_pass import shear_ramp_of_case, turn_start_strain
+from analysis.yield_point import find_yield, yield_rule_of_case
+
+PRESET = "tiny-stepped"
+STRESSES = ("sxy_top", "syy_top", "sxy_bot", "syy_bot")
+
+
+def sweep(out, *extra):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "analysis.sweep", "run", "--preset", PRESET, "--out", str(out),
+                           "--np", "2", "--partitions", "2", "--no-progress", *extra], cwd=str(ROOT), env=env,
+                          capture_output=True, text=True, timeout=900)
+
+
+@pytest.fixture(scope="module")
+def two_pass(tmp_path_factory):
+    out = tmp_path_factory.mktemp("two_pass") / "sweep"
+    proc = sweep(out)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return out, proc
+
+
+def case_dirs():
+    p = PRESETS[PRESET]
+    return [make_case("x", a, m, PRESET)["name"] for a in p["alphas"] for m in p["mus"]]
+
+
+def test_second_pass_continues_the_first_from_a_checkpoint_before_the_turn(two_pass):
+    out, _ = two_pass
+    spec = PRESETS[PRESET]["second_pass"]
+    for name in case_dirs():
+        first, second = out / name, out / name / PASS2_DIR
+        summary = json.loads((first / "summary.json").read_text())
+        assert summary["sweep"]["class"] == "glide", name       # both tiny cases glide: both get pass 2
+        v = json.loads((second / "case.json").read_text())["variables"]
+        gamma_fast = summary["results"]["yield"]["gamma"]
+        assert float(v["approach_strain"]) == pytest.approx(spec["kappa"] * gamma_fast, rel=1e-5)
+        assert (v["rate"], v["approach_rate"], v["resume"]) == ("0.1", "0.5", "yes")
+        ckpt = restart_step(v["restart_file"])
+        a, b = read_series(first / "shear.csv"), read_series(second / "shear.csv")
+        turn = turn_start_strain(float(v["approach_strain"]), 0.5, 0.1, shear_ramp_of_case(first))
+        assert 0 < ckpt and b["step"][0] == ckpt
+        # the checkpoint is the newest one before the turn (one every restart_every steps)
+        every = int(PRESETS[PRESET]["variables"]["restart_every"])
+        gamma_a = dict(zip(a["step"].astype(int), a["gamma"]))
+        assert gamma_a[ckpt] <= turn < gamma_a[ckpt + every], name
+        # up to the turn both passes are the same shear: the wall's strain exactly, the stresses as after a
+        # mid-shear resume (tests/python/test_restart_resume.py): on the checkpoint's own step, re-evaluated
+        # after read_restart with full-step velocities, 2.5e-6 of the stress scale measured; 3e-8 afterwards
+        before = b["gamma"] < turn
+        steps = b["step"][before]
+        ia = np.searchsorted(a["step"], steps)
+        assert len(steps) >= 3 and np.array_equal(a["step"][ia], steps)
+        np.testing.assert_allclose(b["gamma"][before], a["gamma"][ia], rtol=0, atol=1e-12)
+        scale = np.abs(a["sxy_top"]).max()
+        for col in STRESSES:
+            diff = np.abs(b[col][before] - a[col][ia])
+            assert diff[0] <= 1e-5 * scale and diff[1:].max() <= 1e-6 * scale, (name, col, diff / scale)
+        # after the turn the wall shears at the slow rate
+        after = b["gamma"] > float(v["approach_strain"])
+        rate = np.diff(b["gamma"][after]) / np.diff(b["time"][after])
+        np.testing.assert_allclose(rate, 0.1, rtol=1e-9)
+        # pass 1's checkpoints are gone once pass 2 has finished; pass 2 keeps none of its own
+        assert not list(first.glob("shear.*.restart")) and not list(second.glob("shear.*.restart"))
+
+
+def test_results_row_has_the_slow_first_drop_and_the_fast_class(two_pass):
+    out, _ = two_pass
+    rows = {r["case"]: r for r in read_results(out / "results.csv")}
+    assert sorted(rows) == sorted(case_dirs())
+    for name, row in rows.items():
+        first, second = out / name, out / name / PASS2_DIR
+        b = read_series(second / "shear.csv")
+        y = find_yield(b["gamma"], *wall_mean(b), **yield_rule_of_case(second))
+        assert y is not None and y.gamma >= yield_rule_of_case(second)["start"]
+        assert row["sigma_xy_star_over_E"] == pytest.approx(y.sxy, rel=1e-7)
+        assert row["gamma_star"] == pytest.approx(y.gamma, rel=1e-7)
+        assert (row["rate"], row["yield_rate"]) == (0.5, 0.1)
+        s1 = json.loads((first / "summary.json").read_text())
+        assert row["class"] == s1["sweep"]["class"]
+        done1 = json.loads((first / "done.json").read_text())
+        done2 = json.loads((second / "done.json").read_text())
+        v2 = json.loads((second / "case.json").read_text())["variables"]
+        assert row["shear_steps"] == done1["shear_steps"] + done2["shear_steps"] - restart_step(v2["restart_file"])
+
+
+def test_rerun_changes_nothing(two_pass):
+    out, _ = two_pass
+    stamps = {p: p.stat().st_mtime_ns for p in out.glob("*/**/done.json")}
+    assert len(stamps) == 2 * len(case_dirs())
+    proc = sweep(out)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert {p: p.stat().st_mtime_ns for p in out.glob("*/**/done.json")} == stamps
+
+
+def test_deck_refuses_a_checkpoint_past_the_turn(tmp_path):
+    out = tmp_path / "sweep"
+    proc = sweep(out, "--mus", "0.1", "--keep-restarts")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    name = make_case(out, 0.93, 0.1, PRESET)["name"]
+    first = out / name
+    v = json.loads((first / PASS2_DIR / "case.json").read_text())["variables"]
+    late = max(first.glob("shear.*.restart"), key=restart_step)
+    assert restart_step(late) > restart_step(v["restart_file"])
+    variables = dict(v, restart_file=str(late), outdir=str(tmp_path / "late"))
+    (tmp_path / "late").mkdir()
+    (tmp_path / "late" / "shear_start.lmp").write_text((first / "shear_start.lmp").read_text())
+    res = run_lammps(ROOT / "inputs" / "in.dislocation.lmp", variables, check=False)
+    text = res.stdout + res.stderr
+    assert res.returncode == 1
+    assert f"deck variable restart_file = {late} is at shear step {restart_step(late)}, past the start of the " \
+           "rate-stepping turn" in text
+    assert not (tmp_path / "late" / "done.json").exists()
+
+
+def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_path):
+    assert (STEPPED_FAST_RATE, STEPPED_SLOW_RATE, STEPPED_KAPPA) == (0.353, 0.02, 0.7)
+    cases = grid_cases(tmp_path, "paper-stepped")
+    assert len(cases) == 65
+    for c in cases:
+        mu, v = float(c["variables"]["mu"]), c["variables"]
+        assert v["relax_tol_ke"] == "1e-05"
+        if mu <= 0.01:      # the small-mu regimes of 'paper': one pass at their rate
+            assert "second_pass" not in c and not c.get("keep_restarts") and v["rate"] in ("0.001", "0.003")
+        else:
+            assert c["second_pass"]["rate"] == STEPPED_SLOW_RATE and c["keep_restarts"]
+            assert v["rate"] == "0.353" and v["restart_every"] == "1000"
+    ctrl = make_case(tmp_path, 0.93, 0.0, "paper-stepped", dislocation="no")
+    assert ctrl["variables"]["rate"] == "0.353" and ctrl["second_pass"]
