@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Benchmark: the per-step levers of issue #15, one at a time and cumulatively, on the paper-size crystal.
 
-    /usr/bin/python3 benchmarks/levers.py [--steps 3000] [--nprocs 1 2] [--repeat 2] [--outdir DIR]
+    /usr/bin/python3 benchmarks/levers.py [--steps 3000] [--nprocs 1 2] [--repeat 2] [--mu 0.1] [--outdir DIR]
 
-One paper-size case (Nx = 150, Ny = 60, alpha 0.93, mu 0.1) is relaxed by the fast deck (--pre-steps) and
+One paper-size case (Nx = 150, Ny = 60, alpha 0.93, mu 0.1 or --mu) is relaxed by the fast deck (--pre-steps) and
 its final.restart sheared by the fast deck's own shear phase settings (rate 0.0706 1/s, a series row and
 the deck's guards every 8 steps: 25 rows per Peierls period) for --steps steps in each configuration:
 
@@ -15,6 +15,8 @@ the deck's guards every 8 steps: 25 rows per Peierls period) for --steps steps i
   +guards100  the three blow-up guards (fix halt) every 100 steps instead of every 8 (the fast deck's
               guard_every): the series rows stay every 8 steps
 
+At --mu 0 granular/hmt takes its frictionless variant (normal force only, docs/pair_granular_hmt.md): the
++hmt line then holds that lever too; DISLOCATION_PLUGIN=<an older build> measures it on its own.
 Every configuration's series (fix print, 10 digits) must equal stock's: the levers are exact, and the
 benchmark stops if one is not. Reported: the loop time per step (best of --repeat), its Pair and Modify
 parts, and the speed-up over stock and over the previous line.
@@ -89,7 +91,7 @@ def measure(name, pair, integrator, keep_pe, guard, nprocs, args, restart, rep):
     wd = Path(args.outdir) / f"np{nprocs}_{name.strip('+')}_{rep}"
     text = HEAD + PAIRS[pair] + OBSERVABLES + ("" if keep_pe else NO_PE) + INTEGRATORS[integrator] + TAIL
     run_script(text, wd, nprocs=nprocs, variables=dict(restart=restart, steps=args.steps, out=OUT_EVERY,
-                                                        guard=guard, rate=RATE, **MATERIAL))
+                                                        guard=guard, rate=RATE, **dict(MATERIAL, mu=args.mu)))
     last = runs((wd / "log.lammps").read_text())[-1]
     return dict(name=name, nprocs=nprocs, loop_s=last.loop_s, steps=last.steps, atoms=last.atoms,
                 pair_s=last.sections["Pair"]["avg"], modify_s=last.sections["Modify"]["avg"],
@@ -97,12 +99,12 @@ def measure(name, pair, integrator, keep_pe, guard, nprocs, args, restart, rep):
                 series=(wd / "series.csv").read_text())
 
 
-def relaxed_restart(out, nx, steps, pair):
+def relaxed_restart(out, nx, steps, pair, mu):
     """final.restart of a deck run of nx x 60 particles relaxed for `steps` steps."""
-    pre = out / f"pre_nx{nx}_{pair.replace('/', '_')}"
+    pre = out / (f"pre_nx{nx}_{pair.replace('/', '_')}" + ("" if mu == MATERIAL["mu"] else f"_mu{mu:g}"))
     if not (pre / "final.restart").exists():
         run_case(pre, Nx=nx, Ny=60, relax_steps=steps, strain=1e-9, out_every=1000, snap_strain=1.0,
-                 alpha=0.93, mu=0.1, pair=pair)
+                 alpha=0.93, mu=mu, pair=pair)
     return str(pre / "final.restart")
 
 
@@ -111,7 +113,7 @@ def scaling(args, out):
     rows = []
     for kind, nx, n in (("strong", 150, 1), ("strong", 150, 2), ("strong", 150, 4),
                         ("weak", 75, 1), ("weak", 150, 2), ("weak", 300, 4)):
-        restart = relaxed_restart(out, nx, args.pre_steps, "granular/hmt")
+        restart = relaxed_restart(out, nx, args.pre_steps, "granular/hmt", args.mu)
         best = min((measure(f"{kind}_nx{nx}", "granular/hmt", "inplane", False, GUARD_EVERY, n, args, restart, r)
                     for r in range(args.repeat)), key=lambda r: r["loop_s"])
         best.update(kind=kind, nx=nx)
@@ -139,13 +141,14 @@ def main(argv=None):
     ap.add_argument("--nprocs", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--repeat", type=int, default=2, help="runs per configuration; the fastest is reported")
     ap.add_argument("--scaling", action="store_true", help="add the strong- and weak-scaling table")
+    ap.add_argument("--mu", type=float, default=MATERIAL["mu"], help="friction coefficient (default %(default)s)")
     ap.add_argument("--outdir", default=str(ROOT / "runs" / "levers"))
     args = ap.parse_args(argv)
     out = Path(args.outdir).resolve()
     out.mkdir(parents=True, exist_ok=True)
     args.outdir = str(out)
     # stock's restart: stock pair granular continues only a history its own instance wrote (2023+ releases)
-    restart = relaxed_restart(out, 150, args.pre_steps, "granular")
+    restart = relaxed_restart(out, 150, args.pre_steps, "granular", args.mu)
     rows = []
     for n in args.nprocs:
         stock_series = None

@@ -351,25 +351,20 @@ void PairGranularHMT::compute(int eflag, int vflag)
   }
 
   const bool update_history = !update->setupflag;
-  const int key = (force->newton_pair ? 8 : 0) + (evflag ? 4 : 0) + (update_history ? 2 : 0) + (identical ? 1 : 0);
-  switch (key) {
-    case 0: eval<0, 0, 0, 0>(); break;
-    case 1: eval<0, 0, 0, 1>(); break;
-    case 2: eval<0, 0, 1, 0>(); break;
-    case 3: eval<0, 0, 1, 1>(); break;
-    case 4: eval<0, 1, 0, 0>(); break;
-    case 5: eval<0, 1, 0, 1>(); break;
-    case 6: eval<0, 1, 1, 0>(); break;
-    case 7: eval<0, 1, 1, 1>(); break;
-    case 8: eval<1, 0, 0, 0>(); break;
-    case 9: eval<1, 0, 0, 1>(); break;
-    case 10: eval<1, 0, 1, 0>(); break;
-    case 11: eval<1, 0, 1, 1>(); break;
-    case 12: eval<1, 1, 0, 0>(); break;
-    case 13: eval<1, 1, 0, 1>(); break;
-    case 14: eval<1, 1, 1, 0>(); break;
-    default: eval<1, 1, 1, 1>(); break;
-  }
+  // mu = 0: no tangential force and no torque (F_t is limited to mu |F_n| = 0), so the frictionless
+  // variant computes the normal force only (docs/pair_granular_hmt.md)
+  const bool friction_on = friction != 0.0;
+  const int key = (force->newton_pair ? 16 : 0) + (evflag ? 8 : 0) + (update_history ? 4 : 0) +
+      (identical ? 2 : 0) + (friction_on ? 1 : 0);
+  using Eval = void (PairGranularHMT::*)();
+  static const Eval table[32] = {
+#define HMT_EVAL_ROW(N, E, H) &PairGranularHMT::eval<N, E, H, 0, 0>, &PairGranularHMT::eval<N, E, H, 0, 1>, \
+                              &PairGranularHMT::eval<N, E, H, 1, 0>, &PairGranularHMT::eval<N, E, H, 1, 1>
+      HMT_EVAL_ROW(0, 0, 0), HMT_EVAL_ROW(0, 0, 1), HMT_EVAL_ROW(0, 1, 0), HMT_EVAL_ROW(0, 1, 1),
+      HMT_EVAL_ROW(1, 0, 0), HMT_EVAL_ROW(1, 0, 1), HMT_EVAL_ROW(1, 1, 0), HMT_EVAL_ROW(1, 1, 1)
+#undef HMT_EVAL_ROW
+  };
+  (this->*table[key])();
 }
 
 /* ----------------------------------------------------------------------
@@ -419,7 +414,7 @@ struct ContactLaw {
 };
 
 // the contact law for contacts [0, n) of the batch
-template <int HISTORY_UPDATE, int IDENTICAL>
+template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
 HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
                                             const ContactLaw &law, const int n)
 {
@@ -451,6 +446,13 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
     const double fne = StockArithmetic::hertz(kn, a, delta);
     const double damp = StockArithmetic::eta(dampc, meff, kn, a, fne, delta);
     const double fntot = fne - damp * vnnr;
+    if (!FRICTION) {
+      b.nx[k] = nx;
+      b.ny[k] = ny;
+      b.delta[k] = delta;
+      b.fntot[k] = fntot;
+      continue;
+    }
 
     // relative tangential velocity of the contact point (omega along z only)
     const double vtr1 = (vr1 - nx * vnnr) + ny * wr3;
@@ -499,18 +501,18 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
 // the kernel compiled for the baseline ISA (SSE2: two contacts per vector) and, on x86-64 with
 // GCC or Clang, also for AVX2 (four per vector), chosen at run time. AVX2 here does not bring FMA
 // (and -ffp-contract=off forbids contraction anyway): the same correctly rounded operations.
-template <int HISTORY_UPDATE, int IDENTICAL>
+template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
 void contact_kernel_generic(ContactBatch &b, const ContactLaw &law, const int n)
 {
-  contact_kernel_body<HISTORY_UPDATE, IDENTICAL>(b, law, n);
+  contact_kernel_body<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define HMT_KERNEL_AVX2 1
-template <int HISTORY_UPDATE, int IDENTICAL>
+template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
 __attribute__((target("avx2"))) void contact_kernel_avx2(ContactBatch &b, const ContactLaw &law, const int n)
 {
-  contact_kernel_body<HISTORY_UPDATE, IDENTICAL>(b, law, n);
+  contact_kernel_body<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
 }
 
 #endif
@@ -529,22 +531,23 @@ int choose_kernel(const std::string &want, Error *error)
 #endif
 }
 
-template <int HISTORY_UPDATE, int IDENTICAL>
+template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
 void contact_kernel(ContactBatch &b, const ContactLaw &law, const int n, const bool avx2)
 {
 #ifdef HMT_KERNEL_AVX2
   if (avx2) {
-    contact_kernel_avx2<HISTORY_UPDATE, IDENTICAL>(b, law, n);
+    contact_kernel_avx2<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
     return;
   }
 #endif
   (void) avx2;
-  contact_kernel_generic<HISTORY_UPDATE, IDENTICAL>(b, law, n);
+  contact_kernel_generic<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
 }
 
 }    // namespace
 
-template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void PairGranularHMT::eval()
+template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
+void PairGranularHMT::eval()
 {
   if (list->inum == 0) return;    // (a rank without atoms may have no per-atom arrays at all)
   const double *const x = atom->x[0];
@@ -617,9 +620,11 @@ template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void P
         b.rsq[n] = rsq;
         b.vr1[n] = vxi - v[3 * j];
         b.vr2[n] = vyi - v[3 * j + 1];
-        b.wr3[n] = radi * wzi + radj * omega[3 * j + 2];
-        b.h0[n] = history[0];
-        b.h1[n] = history[1];
+        if (FRICTION) {
+          b.wr3[n] = radi * wzi + radj * omega[3 * j + 2];
+          b.h0[n] = history[0];
+          b.h1[n] = history[1];
+        }
         if (!IDENTICAL) {
           b.radi[n] = radi;
           b.radj[n] = radj;
@@ -635,7 +640,7 @@ template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void P
     }
     if (n == 0) break;
 
-    contact_kernel<HISTORY_UPDATE, IDENTICAL>(b, law, n, avx2);
+    contact_kernel<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n, avx2);
 
     // scatter in list order; the contacts of one i are consecutive and no
     // other contact of the batch touches f[i] meanwhile (j != i), so its sums
@@ -653,6 +658,21 @@ template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void P
         fyi = f[3 * i + 1];
         tzi = torque[3 * i + 2];
       }
+      const double nx = b.nx[k], ny = b.ny[k], fntot = b.fntot[k];
+      if (!FRICTION) {
+        // stock: F_t = +-0 on the Coulomb limit 0, so F = n F_n + (+-0) and the torque terms are +-0; the
+        // history it stores then has no effect on any force (docs/pair_granular_hmt.md), it stays 0 here
+        const double fx = nx * fntot;
+        const double fy = ny * fntot;
+        fxi += fx;
+        fyi += fy;
+        if (NEWTON_PAIR || j < nlocal) {
+          f[3 * j] -= fx;
+          f[3 * j + 1] -= fy;
+        }
+        if (EVFLAG) ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fx, fy, 0.0, b.delx[k], b.dely[k], 0.0);
+        continue;
+      }
       double h0 = b.h0[k], h1 = b.h1[k];
       double fs1 = b.fs1[k], fs2 = b.fs2[k];
       const double fs = b.fs[k], fscrit = b.fscrit[k];
@@ -668,7 +688,6 @@ template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void P
       history[0] = h0;
       history[1] = h1;
 
-      const double nx = b.nx[k], ny = b.ny[k], fntot = b.fntot[k];
       const double fx = nx * fntot + fs1;
       const double fy = ny * fntot + fs2;
       const double tor3 = nx * fs2 - ny * fs1;

@@ -66,7 +66,7 @@ class PairGranularHMT : public PairGranularHMTBase {
   int kernel_logged;  // the kernel last reported in the log, -1 none yet
 
   void check_scene();
-  template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL> void eval();
+  template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL, int FRICTION> void eval();
 
 #if DISLOCATION_STOCK_GRANULAR_MODEL
   // stock's history fix ID: a member id_history (NEIGH_HISTORY_GRANULAR<n>, n the pair's instance) in

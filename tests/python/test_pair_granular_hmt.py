@@ -8,6 +8,8 @@ Ny = 12: 366 particles, 6000 relaxation steps, shear rate 0.1/s):
            contacts at the Coulomb limit
   broken   alpha 0.99, mu 0.8, strain 0.04, past the stress peak, contacts lost (Z from 5.81 to 5.60),
            2 % of the contacts at the limit
+  frictionless  alpha 0.93, mu 0, strain 0.005, past the first drops: granular/hmt's normal-force-only
+           variant (no tangential force or torque; stock's are +-0 there), every column equal to stock's
 Each check reads such a restart (with its contact history: granular/hmt keeps its history under stock's
 fix ID with stock's layout, so it takes stock's history over), sets the pair style and continues the shear
 protocol. Forces and torques are compared per atom relative to the largest magnitude, positions relative
@@ -30,6 +32,7 @@ CASES = {
     "relaxed": dict(alpha=0.93, mu=0.1, strain=1.0e-9),
     "glide": dict(alpha=0.93, mu=0.1, strain=0.055),
     "broken": dict(alpha=0.99, mu=0.8, strain=0.04),
+    "frictionless": dict(alpha=0.93, mu=0.0, strain=0.005),
 }
 DECK = dict(Nx=NX, Ny=NY, relax_steps=6000, rate=RATE, out_every=1000, snap_strain=1.0, **MATERIAL)
 
@@ -100,10 +103,12 @@ def continue_run(restart, case, pair, workdir, nprocs=1, steps=2000, newton="", 
 
 
 def max_rel(a, b, keys):
-    """max over atoms of |a - b| / max over atoms of |a| for the vector made of `keys`."""
+    """max over atoms of |a - b| / max over atoms of |a| for the vector made of `keys` (|a - b| itself where
+    a is zero everywhere: the torques at mu = 0)."""
     va = np.stack([a[k] for k in keys], axis=1)
     vb = np.stack([b[k] for k in keys], axis=1)
-    return float(np.max(np.linalg.norm(va - vb, axis=1)) / np.max(np.linalg.norm(va, axis=1)))
+    diff, scale = np.max(np.linalg.norm(va - vb, axis=1)), np.max(np.linalg.norm(va, axis=1))
+    return float(diff / scale if scale > 0 else diff)
 
 
 def assert_same_state(a, b, tol=1e-12, what=""):
