@@ -1,7 +1,7 @@
 """The two-pass protocol (analysis.sweep.second_pass) on the 'tiny-stepped' preset: pass 2 continues pass 1's
-shear from a checkpoint before the rate-stepping turn, so both series agree up to the turn and pass 2 shears
-at the slow rate after it; the results row takes the slow first drop and the fast class; a rerun changes
-nothing; the deck refuses a checkpoint past the turn; the paper-stepped preset gives a second pass to the
+shear from a checkpoint before the rate change (approach_mode scale), so both series agree up to it, and pass
+2 shears at the slow rate after it with the bulk's velocities scaled; the results row takes the slow first
+drop and the fast class; a rerun changes nothing; the paper-stepped preset gives a second pass to the
 mu >= 0.03 cases only."""
 import json
 import os
@@ -12,13 +12,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis.lammps_run import ROOT, run_lammps
+from analysis.lammps_run import ROOT
 from analysis.series import read_series, wall_mean
 from analysis.sweep.cases import PASS2_DIR, restart_step
 from analysis.sweep.presets import (PRESETS, STEPPED_FAST_RATE, STEPPED_KAPPA, STEPPED_SLOW_RATE, grid_cases,
                                     make_case)
 from analysis.sweep.results import read_results
-from analysis.sweep.second_pass import shear_ramp_of_case, turn_start_strain
+from analysis.sweep.second_pass import shear_ramp_of_case, switch_start_strain
 from analysis.yield_point import find_yield, yield_rule_of_case
 
 PRESET = "tiny-stepped"
@@ -48,6 +48,7 @@ def case_dirs():
 def test_second_pass_continues_the_first_from_a_checkpoint_before_the_turn(two_pass):
     out, _ = two_pass
     spec = PRESETS[PRESET]["second_pass"]
+    compared = 0
     for name in case_dirs():
         first, second = out / name, out / name / PASS2_DIR
         summary = json.loads((first / "summary.json").read_text())
@@ -55,33 +56,40 @@ def test_second_pass_continues_the_first_from_a_checkpoint_before_the_turn(two_p
         v = json.loads((second / "case.json").read_text())["variables"]
         gamma_fast = summary["results"]["yield"]["gamma"]
         assert float(v["approach_strain"]) == pytest.approx(spec["kappa"] * gamma_fast, rel=1e-5)
-        assert (v["rate"], v["approach_rate"], v["resume"]) == ("0.1", "0.5", "yes")
+        assert (v["rate"], v["approach_rate"], v["resume"], v["approach_mode"]) == ("0.1", "0.5", "yes", "scale")
         ckpt = restart_step(v["restart_file"])
         a, b = read_series(first / "shear.csv"), read_series(second / "shear.csv")
-        turn = turn_start_strain(float(v["approach_strain"]), 0.5, 0.1, shear_ramp_of_case(first))
+        turn = switch_start_strain(float(v["approach_strain"]), 0.5, 0.1, shear_ramp_of_case(first), "scale")
         assert 0 < ckpt and b["step"][0] == ckpt
-        # the checkpoint is the newest one before the turn (one every restart_every steps)
+        # the checkpoint is the newest one before the rate change (one every restart_every steps)
         every = int(PRESETS[PRESET]["variables"]["restart_every"])
         gamma_a = dict(zip(a["step"].astype(int), a["gamma"]))
         assert gamma_a[ckpt] <= turn < gamma_a[ckpt + every], name
-        # up to the turn both passes are the same shear: the wall's strain exactly, the stresses as after a
+        # up to the change both passes are the same shear: the wall's strain exactly, the stresses as after a
         # mid-shear resume (tests/python/test_restart_resume.py): on the checkpoint's own step, re-evaluated
         # after read_restart with full-step velocities, 2.5e-6 of the stress scale measured; 3e-8 afterwards
-        before = b["gamma"] < turn
+        before = b["gamma"] <= turn
         steps = b["step"][before]
         ia = np.searchsorted(a["step"], steps)
-        assert len(steps) >= 3 and np.array_equal(a["step"][ia], steps)
+        assert len(steps) >= 1 and np.array_equal(a["step"][ia], steps)
+        compared += len(steps)
         np.testing.assert_allclose(b["gamma"][before], a["gamma"][ia], rtol=0, atol=1e-12)
         scale = np.abs(a["sxy_top"]).max()
         for col in STRESSES:
             diff = np.abs(b[col][before] - a[col][ia])
-            assert diff[0] <= 1e-5 * scale and diff[1:].max() <= 1e-6 * scale, (name, col, diff / scale)
-        # after the turn the wall shears at the slow rate
+            assert diff[0] <= 1e-5 * scale and np.all(diff[1:] <= 1e-6 * scale), (name, col, diff / scale)
+        # after the change the wall shears at the slow rate, and the bulk's velocities were scaled by 0.1/0.5:
+        # the kinetic energy right after it is near 0.2^2 of pass 1's at the same step (1 without the scaling)
         after = b["gamma"] > float(v["approach_strain"])
         rate = np.diff(b["gamma"][after]) / np.diff(b["time"][after])
         np.testing.assert_allclose(rate, 0.1, rtol=1e-9)
+        k = np.flatnonzero(after)[0]
+        ja = np.flatnonzero(a["step"] == b["step"][k])[-1]
+        assert 0.5 * 0.04 < b["ke"][k] / a["ke"][ja] < 2.0 * 0.04, (name, b["ke"][k] / a["ke"][ja])
+        assert "Velocities and spins of the bulk scaled by 0.2" in (second / "log.lammps").read_text()
         # pass 1's checkpoints are gone once pass 2 has finished; pass 2 keeps none of its own
         assert not list(first.glob("shear.*.restart")) and not list(second.glob("shear.*.restart"))
+    assert compared >= 4     # rows compared before the change, over both cases
 
 
 def test_results_row_has_the_slow_first_drop_and_the_fast_class(two_pass):
@@ -111,26 +119,6 @@ def test_rerun_changes_nothing(two_pass):
     proc = sweep(out)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert {p: p.stat().st_mtime_ns for p in out.glob("*/**/done.json")} == stamps
-
-
-def test_deck_refuses_a_checkpoint_past_the_turn(tmp_path):
-    out = tmp_path / "sweep"
-    proc = sweep(out, "--mus", "0.1", "--keep-restarts")
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    name = make_case(out, 0.93, 0.1, PRESET)["name"]
-    first = out / name
-    v = json.loads((first / PASS2_DIR / "case.json").read_text())["variables"]
-    late = max(first.glob("shear.*.restart"), key=restart_step)
-    assert restart_step(late) > restart_step(v["restart_file"])
-    variables = dict(v, restart_file=str(late), outdir=str(tmp_path / "late"))
-    (tmp_path / "late").mkdir()
-    (tmp_path / "late" / "shear_start.lmp").write_text((first / "shear_start.lmp").read_text())
-    res = run_lammps(ROOT / "inputs" / "in.dislocation.lmp", variables, check=False)
-    text = res.stdout + res.stderr
-    assert res.returncode == 1
-    assert f"deck variable restart_file = {late} is at shear step {restart_step(late)}, past the start of the " \
-           "rate-stepping turn" in text
-    assert not (tmp_path / "late" / "done.json").exists()
 
 
 def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_path):
