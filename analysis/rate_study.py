@@ -147,11 +147,11 @@ def table(out, csv_path=None, alphas=ALPHAS, mus=MUS, rates=RATES):
     return rows
 
 
-def stepping_name(alpha, mu, slow, fast, kappa, mode="turn"):
-    return f"{case_name(alpha, mu, slow)}_from{fmt_num(fast)}_k{fmt_num(kappa)}" + ("" if mode == "turn" else f"_{mode}")
+def stepping_name(alpha, mu, slow, fast, kappa, settle=0.0):
+    return f"{case_name(alpha, mu, slow)}_from{fmt_num(fast)}_k{fmt_num(kappa)}" + (f"_s{fmt_num(settle)}" if settle else "")
 
 
-def stepping_cases(out, alphas, mus, fast, slow, kappa, mode="turn"):
+def stepping_cases(out, alphas, mus, fast, slow, kappa, settle=0.0):
     """Rate-stepped shears of the fast cases' relaxed crystals (their fast first drop sets the approach)."""
     out = Path(out).resolve()
     cases = []
@@ -160,31 +160,31 @@ def stepping_cases(out, alphas, mus, fast, slow, kappa, mode="turn"):
             res = case_result(out / case_name(a, m, fast))
             if res is None or res["yield"] is None:
                 raise SystemExit(f"rate_study stepping: {case_name(a, m, fast)} has no finished first drop")
-            name = stepping_name(a, m, slow, fast, kappa, mode)
+            name = stepping_name(a, m, slow, fast, kappa, settle)
             v = dict(RULE, alpha=fmt_num(a), mu=fmt_num(m),
                      **stepped_pass(fast, res["yield"].gamma, slow, kappa,
-                                    out / case_name(a, m, fast) / "relaxed.restart", mode=mode))
+                                    out / case_name(a, m, fast) / "relaxed.restart", settle=settle))
             cases.append({"name": name, "dir": str(out / name), "deck": str(DECK_FAST), "preset": "rate_study",
                           "variables": v})
     return cases
 
 
-def stepping_table(out, alphas, mus, fast, slow, kappa, mode="turn"):
+def stepping_table(out, alphas, mus, fast, slow, kappa, settle=0.0):
     """Rows: the plain slow case's and the stepped case's sigma*_xy, gamma* and shear steps to the first drop."""
     out = Path(out)
     rows = []
     for a in alphas:
         for m in mus:
             plain = case_result(out / case_name(a, m, slow))
-            stepped = case_result(out / stepping_name(a, m, slow, fast, kappa, mode))
+            stepped = case_result(out / stepping_name(a, m, slow, fast, kappa, settle))
             if plain is None or stepped is None or plain["yield"] is None or stepped["yield"] is None:
                 continue
             p, q = plain["yield"], stepped["yield"]
             steps = {}
-            for key, cdir in (("plain", case_name(a, m, slow)), ("stepped", stepping_name(a, m, slow, fast, kappa, mode))):
+            for key, cdir in (("plain", case_name(a, m, slow)), ("stepped", stepping_name(a, m, slow, fast, kappa, settle))):
                 srs = read_series(out / cdir / "shear.csv")
                 steps[key] = int(srs["step"][srs["gamma"] <= (p if key == "plain" else q).gamma][-1])
-            rows.append({"alpha": a, "mu": m, "fast": fast, "slow": slow, "kappa": kappa, "mode": mode,
+            rows.append({"alpha": a, "mu": m, "fast": fast, "slow": slow, "kappa": kappa, "settle": settle,
                          "sigma_xy_star_slow": p.sxy, "sigma_xy_star_stepped": q.sxy, "err": (q.sxy - p.sxy) / p.sxy,
                          "gamma_star_slow": p.gamma, "gamma_star_stepped": q.gamma,
                          "steps_to_yield_slow": steps["plain"], "steps_to_yield_stepped": steps["stepped"]})
@@ -255,7 +255,7 @@ def main(argv=None):
     st.add_argument("--fast", type=float, required=True)
     st.add_argument("--slow", type=float, required=True)
     st.add_argument("--kappa", type=float, default=0.7, help="approach strain / the fast case's first-drop strain")
-    st.add_argument("--mode", choices=("turn", "scale"), default="turn", help="how the rate changes (approach_mode)")
+    st.add_argument("--settle", type=float, default=0.0, help="approach_settle [s]: the search starts this long after the turn")
     st.add_argument("--run", action="store_true")
     st.add_argument("--np", type=int, default=2)
     st.add_argument("--partitions", type=int, default=2)
@@ -268,7 +268,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     grid = dict(alphas=args.alphas, mus=args.mus, rates=args.rates)
     if args.cmd == "stepping":
-        step = dict(alphas=args.alphas, mus=args.mus, fast=args.fast, slow=args.slow, kappa=args.kappa, mode=args.mode)
+        step = dict(alphas=args.alphas, mus=args.mus, fast=args.fast, slow=args.slow, kappa=args.kappa, settle=args.settle)
         if args.run:
             res = run_cases(stepping_cases(args.out, **step), nprocs=args.np, partitions=args.partitions)
             if res["failed"]:

@@ -28,6 +28,9 @@ CLASSIFY_WINDOW = 0.03
 STEPPED_FAST_RATE = 0.353
 STEPPED_SLOW_RATE = 0.02
 STEPPED_KAPPA = 0.7
+# the second pass looks for its first drop from this long [s] after the turn on: the turn sets the crystal
+# ringing, and at mu = 0.03 that ringing alone exceeded the rule's 0.2 % drop (docs/accuracy-vs-cost.md 5.12)
+STEPPED_SETTLE = 0.02
 
 
 # ---- presets ------------------------------------------------------------------------------------------
@@ -54,7 +57,7 @@ PRESETS = {
         variables=dict(Nx=12, Ny=8, relax_steps=3000, relax_stop="converged", relax_min=1000, rate=0.5,
                        shear_ramp=0.005, strain=0.06, shear_stop="yield", post_yield=0.02, out_every=25,
                        snap_strain=0.02, restart_every=200),
-        second_pass=dict(rate=0.1, kappa=0.7, mode="scale", classes=("glide",), restart_every=400),
+        second_pass=dict(rate=0.1, kappa=0.7, settle=0.002, classes=("glide",), restart_every=400),
         alphas=(0.93,), mus=(0.03, 0.1),
         about="'tiny' in two passes: 0.5/s, a glide case's first drop again at 0.1/s; seconds per case",
     ),
@@ -112,7 +115,7 @@ PRESETS = {
                        rate=STEPPED_FAST_RATE, post_yield=CLASSIFY_WINDOW, snap_strain=0.01, restart_every=1000),
         regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000))
                       for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
-        second_pass=dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA, mode="scale", classes=("glide",),
+        second_pass=dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA, settle=STEPPED_SETTLE, classes=("glide",),
                          restart_every=10000),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),

@@ -3,9 +3,8 @@
 Pass 1 shears a case at the preset's fast rate with the classifier's window after the first drop: it gives
 the class and the fast first-drop strain gamma_f, and writes a checkpoint (shear.<step>.restart) every
 restart_every steps. A case whose class is in the spec's 'classes' then gets pass 2 in OUT/<name>/pass2:
-resumed from pass 1's newest checkpoint before the rate change, the wall at the fast rate up to kappa*gamma_f
-and at the spec's slow rate from there to its own first drop, the rate changed by the spec's approach_mode
-(inputs/include/approach.lmp).
+resumed from pass 1's newest checkpoint before the rate-stepping turn, the wall at the fast rate up to
+kappa*gamma_f and at the spec's slow rate from there to its own first drop (inputs/include/approach.lmp).
 The slow first drop and the fast class come together in one results.csv row (results.case_row).
 """
 import json
@@ -24,29 +23,20 @@ SEED_FILES = ("shear_start.lmp", "relax.csv", "relaxed.dump")
 SHEAR_RAMP_RE = re.compile(r"^Shear ramp: (\S+) s", re.M)
 
 
-def stepped_pass(fast_rate, gamma_fast, slow, kappa, restart_file, resume="relaxed", mode="turn"):
+def stepped_pass(fast_rate, gamma_fast, slow, kappa, restart_file, resume="relaxed", settle=0.0):
     """Deck variables of a rate-stepped pass after a fast pass whose first drop came at strain gamma_fast:
     fast_rate up to kappa*gamma_fast, then `slow` until its own first drop (5e-4 past it, capped 0.01 past
-    gamma_fast), the rate changed by approach_mode `mode` (turn or scale, inputs/include/approach.lmp).
-    resume 'relaxed': from the fast pass's relaxed crystal (restart_file = its relaxed.restart); 'yes': from a
-    checkpoint of the fast shear itself, before the change."""
-    return dict(rate=fmt_num(slow), approach_rate=f"{float(fast_rate):.6g}", approach_mode=mode,
+    gamma_fast), looked for from `settle` seconds after the turn on. resume 'relaxed': from the fast pass's
+    relaxed crystal (restart_file = its relaxed.restart); 'yes': from a checkpoint of the fast shear itself,
+    before the turn."""
+    return dict(rate=fmt_num(slow), approach_rate=f"{float(fast_rate):.6g}", approach_settle=fmt_num(settle),
                 approach_strain=f"{kappa * gamma_fast:.6g}", post_yield="5e-4", strain=f"{gamma_fast + 0.01:.6g}",
                 resume=resume, restart_file=str(restart_file))
 
 
-def switch_start_strain(approach_strain, approach_rate, rate, shear_ramp, mode):
-    """Strain at which the wall leaves approach_rate (inputs/include/approach.lmp): where the turn starts, or
-    approach_strain itself when the velocities are scaled there."""
-    if mode == "scale":
-        return approach_strain
+def turn_start_strain(approach_strain, approach_rate, rate, shear_ramp):
+    """Strain at which the wall's turn from approach_rate to rate starts (inputs/include/approach.lmp)."""
     return approach_strain - 0.5 * (approach_rate + rate) * shear_ramp
-
-
-def min_approach_strain(approach_rate, rate, shear_ramp, mode):
-    """The smallest approach_strain the deck accepts (check_params.lmp): the start ramp's strain, and the
-    turn's with mode turn."""
-    return 0.5 * (approach_rate if mode == "scale" else 2.0 * approach_rate + rate) * shear_ramp
 
 
 def shear_ramp_of_case(case_dir):
@@ -70,9 +60,9 @@ def checkpoint_before(case_dir, strain):
 
 def second_pass_case(case):
     """The pass-2 case dict of a finished pass-1 case (make_case dict with a 'second_pass' spec), or None when
-    its class or first drop calls for none. Pass 2 resumes pass 1's newest checkpoint before the rate change;
-    without one it shears pass 1's relaxed crystal, rate-stepped; a first drop too early for the start ramp
-    (and the turn: min_approach_strain) is sheared at the slow rate throughout. An
+    its class or first drop calls for none. Pass 2 resumes pass 1's newest checkpoint before the turn; without
+    one it shears pass 1's relaxed crystal, rate-stepped; a first drop too early for the start ramp and the
+    turn (approach strain below (2 fast + slow) shear_ramp/2) is sheared at the slow rate throughout. An
     existing pass-2 directory keeps the variables it was started with (its checkpoint may be gone once it
     has finished)."""
     spec = case.get("second_pass")
@@ -95,14 +85,13 @@ def second_pass_case(case):
         ramp = shear_ramp_of_case(cdir)
         if ramp is None:
             raise RuntimeError(f"{cdir}: no 'Shear ramp:' line in log.lammps (a second pass needs the ramped shear)")
-        mode = spec["mode"]
-        stepped = stepped_pass(fast, y["gamma"], slow, spec["kappa"], cdir / "relaxed.restart", mode=mode)
+        stepped = stepped_pass(fast, y["gamma"], slow, spec["kappa"], cdir / "relaxed.restart", settle=spec["settle"])
         approach = float(stepped["approach_strain"])
-        if approach < min_approach_strain(fast, slow, ramp, mode):
-            # too early a first drop for the start ramp (and the turn): the whole shear at the slow rate
+        if approach < 0.5 * (2.0 * fast + slow) * ramp:
+            # too early a first drop for the start ramp and the turn: the whole shear at the slow rate
             stepped.update(approach_strain="0", approach_rate=stepped["rate"])
         else:
-            ckpt = checkpoint_before(cdir, switch_start_strain(approach, fast, slow, ramp, mode))
+            ckpt = checkpoint_before(cdir, turn_start_strain(approach, fast, slow, ramp))
             if ckpt is not None:   # else: stepped from the relaxed crystal
                 stepped.update(resume="yes", restart_file=str(ckpt))
         variables = dict(v, snap_strain="1", restart_every=str(spec["restart_every"]), **stepped)

@@ -54,7 +54,7 @@ BAD = [
     ("damping", "bogus", "deck variable damping = bogus must be paper or restitution"),
     ("dislocation", "maybe", "deck variable dislocation = maybe must be yes or no"),
     ("resume", "perhaps", "deck variable resume = perhaps must be yes, no or relaxed"),
-    ("approach_mode", "sudden", "deck variable approach_mode = sudden must be turn or scale"),
+    ("approach_settle", "-1", "deck variable approach_settle = -1 must be >= 0 (seconds)"),
     ("relax_stop", "never", "deck variable relax_stop = never must be steps or converged"),
     ("shear_stop", "soon", "deck variable shear_stop = soon must be strain or yield"),
     ("yield_drop", "1.5", "deck variable yield_drop = 1.5 must lie in [0, 1)"),
@@ -104,9 +104,7 @@ def test_bad_deck_variable_is_rejected(tmp_path, name, value, message):
 @pytest.mark.parametrize("extra,message", [
     (dict(approach_strain=0.01), "approach_strain = 0.01 must be < strain = 0.001"),
     (dict(approach_strain=0.0005, approach_rate=2.0), "approach_strain = 0.0005 must be >= (2 approach_rate + rate) shear_ramp/2 = 0.025"),
-    (dict(approach_strain=0.0005, approach_rate=2.0, approach_mode="scale"),
-     "approach_strain = 0.0005 must be >= approach_rate shear_ramp/2 = 0.01, the strain of the start ramp (approach_mode scale)"),
-], ids=["beyond the cap", "inside the start ramp", "inside the start ramp, scaled"])
+], ids=["beyond the cap", "inside the start ramp"])
 def test_bad_rate_stepping_is_rejected(tmp_path, extra, message):
     """Rate stepping (inputs/include/approach.lmp) needs its approach to end after the start ramp and before
     the strain cap."""

@@ -1,8 +1,7 @@
 """The two-pass protocol (analysis.sweep.second_pass) on the 'tiny-stepped' preset: pass 2 continues pass 1's
-shear from a checkpoint before the rate change (approach_mode scale), so both series agree up to it, and pass
-2 shears at the slow rate after it with the bulk's velocities scaled; the results row takes the slow first
-drop and the fast class; a rerun changes nothing; the paper-stepped preset gives a second pass to the
-mu >= 0.03 cases only."""
+shear from a checkpoint before the rate-stepping turn, so both series agree up to the turn and pass 2 shears
+at the slow rate after it; the results row takes the slow first drop and the fast class; a rerun changes
+nothing; the paper-stepped preset gives a second pass to the mu >= 0.03 cases only."""
 import json
 import os
 import subprocess
@@ -18,7 +17,7 @@ from analysis.sweep.cases import PASS2_DIR, restart_step
 from analysis.sweep.presets import (PRESETS, STEPPED_FAST_RATE, STEPPED_KAPPA, STEPPED_SLOW_RATE, grid_cases,
                                     make_case)
 from analysis.sweep.results import read_results
-from analysis.sweep.second_pass import shear_ramp_of_case, switch_start_strain
+from analysis.sweep.second_pass import shear_ramp_of_case, turn_start_strain
 from analysis.yield_point import find_yield, yield_rule_of_case
 
 PRESET = "tiny-stepped"
@@ -56,19 +55,19 @@ def test_second_pass_continues_the_first_from_a_checkpoint_before_the_turn(two_p
         v = json.loads((second / "case.json").read_text())["variables"]
         gamma_fast = summary["results"]["yield"]["gamma"]
         assert float(v["approach_strain"]) == pytest.approx(spec["kappa"] * gamma_fast, rel=1e-5)
-        assert (v["rate"], v["approach_rate"], v["resume"], v["approach_mode"]) == ("0.1", "0.5", "yes", "scale")
+        assert (v["rate"], v["approach_rate"], v["resume"]) == ("0.1", "0.5", "yes")
         ckpt = restart_step(v["restart_file"])
         a, b = read_series(first / "shear.csv"), read_series(second / "shear.csv")
-        turn = switch_start_strain(float(v["approach_strain"]), 0.5, 0.1, shear_ramp_of_case(first), "scale")
+        turn = turn_start_strain(float(v["approach_strain"]), 0.5, 0.1, shear_ramp_of_case(first))
         assert 0 < ckpt and b["step"][0] == ckpt
-        # the checkpoint is the newest one before the rate change (one every restart_every steps)
+        # the checkpoint is the newest one before the turn (one every restart_every steps)
         every = int(PRESETS[PRESET]["variables"]["restart_every"])
         gamma_a = dict(zip(a["step"].astype(int), a["gamma"]))
         assert gamma_a[ckpt] <= turn < gamma_a[ckpt + every], name
-        # up to the change both passes are the same shear: the wall's strain exactly, the stresses as after a
+        # up to the turn both passes are the same shear: the wall's strain exactly, the stresses as after a
         # mid-shear resume (tests/python/test_restart_resume.py): on the checkpoint's own step, re-evaluated
         # after read_restart with full-step velocities, 2.5e-6 of the stress scale measured; 3e-8 afterwards
-        before = b["gamma"] <= turn
+        before = b["gamma"] < turn
         steps = b["step"][before]
         ia = np.searchsorted(a["step"], steps)
         assert len(steps) >= 1 and np.array_equal(a["step"][ia], steps)
@@ -78,18 +77,17 @@ def test_second_pass_continues_the_first_from_a_checkpoint_before_the_turn(two_p
         for col in STRESSES:
             diff = np.abs(b[col][before] - a[col][ia])
             assert diff[0] <= 1e-5 * scale and np.all(diff[1:] <= 1e-6 * scale), (name, col, diff / scale)
-        # after the change the wall shears at the slow rate, and the bulk's velocities were scaled by 0.1/0.5:
-        # the kinetic energy right after it is near 0.2^2 of pass 1's at the same step (1 without the scaling)
+        # after the turn the wall shears at the slow rate
         after = b["gamma"] > float(v["approach_strain"])
         rate = np.diff(b["gamma"][after]) / np.diff(b["time"][after])
         np.testing.assert_allclose(rate, 0.1, rtol=1e-9)
-        k = np.flatnonzero(after)[0]
-        ja = np.flatnonzero(a["step"] == b["step"][k])[-1]
-        assert 0.5 * 0.04 < b["ke"][k] / a["ke"][ja] < 2.0 * 0.04, (name, b["ke"][k] / a["ke"][ja])
-        assert "Velocities and spins of the bulk scaled by 0.2" in (second / "log.lammps").read_text()
         # pass 1's checkpoints are gone once pass 2 has finished; pass 2 keeps none of its own
         assert not list(first.glob("shear.*.restart")) and not list(second.glob("shear.*.restart"))
-    assert compared >= 4     # rows compared before the change, over both cases
+        # the yield search starts the spec's settle time after the turn
+        start = yield_rule_of_case(second)["start"]
+        assert start == pytest.approx(float(v["approach_strain"]) + 0.1 * spec["settle"], rel=1e-6)
+        assert v["approach_settle"] == str(spec["settle"])
+    assert compared >= 4     # rows compared before the turn, over both cases
 
 
 def test_results_row_has_the_slow_first_drop_and_the_fast_class(two_pass):
