@@ -75,7 +75,11 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
     seen_done = {c["name"] for c in cases if is_finished(c["dir"])}
     summarized = set()
 
-    def harvest():
+    # a case's summary (classifier, psi6 from its snapshots) takes seconds of CPU: while a launch runs, only
+    # where it leaves a core free; else after the launch (on 2 cores it slowed 2-rank cases up to 3x)
+    summarize_while_running = (os.cpu_count() or 1) > nprocs
+
+    def harvest(running=False):
         for c in cases:
             if c["name"] in seen_done and c["name"] in summarized:
                 continue
@@ -84,7 +88,7 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
                     seen_done.add(c["name"])
                     if bar is not None:
                         bar.update(1)
-                if summarize and c["name"] not in summarized:
+                if summarize and c["name"] not in summarized and not (running and not summarize_while_running):
                     if prune_restarts and not c.get("keep_restarts"):
                         # the case is complete (done.json is the deck's last write): its intermediate
                         # restart files are no longer needed (final.restart stays), unless a second pass
@@ -133,7 +137,7 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
                 proc = subprocess.Popen(cmd, cwd=str(work), stdout=out_fh, stderr=subprocess.STDOUT, env=env)
                 while proc.poll() is None:
                     time.sleep(poll)
-                    harvest()
+                    harvest(running=True)
                 rc = proc.wait()
             proc = None
             harvest()
