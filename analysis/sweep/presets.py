@@ -31,6 +31,10 @@ STEPPED_KAPPA = 0.7
 # the second pass looks for its first drop from this long [s] after the turn on: the turn sets the crystal
 # ringing, and at mu = 0.03 that ringing alone exceeded the rule's 0.2 % drop (docs/accuracy-vs-cost.md 5.12)
 STEPPED_SETTLE = 0.02
+# series rows per Peierls period in pass 1: 5 at 0.353/s is a row every 8 steps, as the fast deck's 25 at
+# 0.0706/s (25 would be a row, and every observable, every 2 steps: the shear's step 1.7x dearer); pass 2
+# samples 25 again, for the slow first drop's precursor slips
+STEPPED_FAST_SAMPLES = 5
 
 
 # ---- presets ------------------------------------------------------------------------------------------
@@ -112,11 +116,12 @@ PRESETS = {
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=1e-5,
-                       rate=STEPPED_FAST_RATE, post_yield=CLASSIFY_WINDOW, snap_strain=0.01, restart_every=1000),
+                       rate=STEPPED_FAST_RATE, peierls_samples=STEPPED_FAST_SAMPLES, post_yield=CLASSIFY_WINDOW,
+                       snap_strain=0.01, restart_every=1000),
         regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000))
                       for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
         second_pass=dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA, settle=STEPPED_SETTLE, classes=("glide",),
-                         restart_every=10000),
+                         restart_every=10000, variables=dict(peierls_samples=25)),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
         about=f"the 'paper' preset with relax_tol_ke 1e-5 and, at mu >= 0.03, two passes: {STEPPED_FAST_RATE}/s "

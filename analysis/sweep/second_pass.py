@@ -94,7 +94,8 @@ def second_pass_case(case):
             ckpt = checkpoint_before(cdir, turn_start_strain(approach, fast, slow, ramp))
             if ckpt is not None:   # else: stepped from the relaxed crystal
                 stepped.update(resume="yes", restart_file=str(ckpt))
-        variables = dict(v, snap_strain="1", restart_every=str(spec["restart_every"]), **stepped)
+        variables = dict(v, snap_strain="1", restart_every=str(spec["restart_every"]),
+                         **{k: str(x) for k, x in spec.get("variables", {}).items()}, **stepped)
         record = {"name": case["name"] + "_" + PASS2_DIR, "preset": case["preset"], "deck": case["deck"],
                   "variables": variables}
     return dict(record, dir=str(pdir), seed_files=[str(cdir / f) for f in SEED_FILES])
@@ -109,8 +110,8 @@ def prune_checkpoints(case, keep=None):
 
 def run_two_pass(cases, work=None, **run_kw):
     """Run pass 1 of every case, then pass 2 of those whose spec and class call for it; prune pass 1's
-    checkpoints as they stop being needed (unless prune_restarts=False). Returns run_cases' dict over both passes ('second' lists the
-    pass-2 cases)."""
+    checkpoints as they stop being needed (unless prune_restarts=False). Returns run_cases' dict over both
+    passes ('second' lists the pass-2 cases)."""
     res = run_cases(cases, **run_kw)
     prune = run_kw.get("prune_restarts", True)
     second = []

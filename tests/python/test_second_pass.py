@@ -130,6 +130,7 @@ def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_
             assert "second_pass" not in c and not c.get("keep_restarts") and v["rate"] in ("0.001", "0.003")
         else:
             assert c["second_pass"]["rate"] == STEPPED_SLOW_RATE and c["keep_restarts"]
-            assert v["rate"] == "0.353" and v["restart_every"] == "1000"
+            assert v["rate"] == "0.353" and v["restart_every"] == "1000" and v["peierls_samples"] == "5"
+            assert c["second_pass"]["variables"] == {"peierls_samples": 25}
     ctrl = make_case(tmp_path, 0.93, 0.0, "paper-stepped", dislocation="no")
     assert ctrl["variables"]["rate"] == "0.353" and ctrl["second_pass"]
