@@ -110,12 +110,12 @@ PRESETS = {
     ),
     # the 'paper' study in two passes at mu >= 0.03 (analysis.sweep.second_pass): pass 1 at STEPPED_FAST_RATE
     # with the classifier's window and a checkpoint every 1000 steps; a glide case's first drop is then
-    # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation stops at a
-    # 100x looser kinetic-energy bound (relax_tol_ke 1e-5, docs/accuracy-vs-cost.md 5.5). The small-mu
-    # regimes are those of 'paper' (one pass).
+    # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation is the
+    # deck's (relax_tol_ke 1e-7: 1e-5 put alpha 0.95, mu 0.05 at +1.47 %, docs/accuracy-vs-cost.md 5.12). The
+    # small-mu regimes are those of 'paper' (one pass).
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
-        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=1e-5,
+        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000,
                        rate=STEPPED_FAST_RATE, peierls_samples=STEPPED_FAST_SAMPLES, post_yield=CLASSIFY_WINDOW,
                        snap_strain=0.01, restart_every=1000),
         regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000))
@@ -124,7 +124,7 @@ PRESETS = {
                          restart_every=10000, variables=dict(peierls_samples=25)),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
-        about=f"the 'paper' preset with relax_tol_ke 1e-5 and, at mu >= 0.03, two passes: {STEPPED_FAST_RATE}/s "
+        about=f"the 'paper' preset with, at mu >= 0.03, two passes: {STEPPED_FAST_RATE}/s "
               f"for the class, a glide case's first drop again at {STEPPED_SLOW_RATE}/s from {STEPPED_KAPPA} of "
               "the fast first-drop strain on",
     ),

@@ -125,7 +125,7 @@ def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_
     assert len(cases) == 65
     for c in cases:
         mu, v = float(c["variables"]["mu"]), c["variables"]
-        assert v["relax_tol_ke"] == "1e-05"
+        assert "relax_tol_ke" not in v      # the deck's converged relaxation
         if mu <= 0.01:      # the small-mu regimes of 'paper': one pass at their rate
             assert "second_pass" not in c and not c.get("keep_restarts") and v["rate"] in ("0.001", "0.003")
         else:
