@@ -76,7 +76,7 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
     summarized = set()
 
     # a case's summary (classifier, psi6 from its snapshots) takes seconds of CPU: while a launch runs, only
-    # where it leaves a core free; else after the launch (on 2 cores it slowed 2-rank cases up to 3x)
+    # where it leaves a core free; else after the launch (on 2 cores it slowed 2-rank cases 1.7x)
     summarize_while_running = (os.cpu_count() or 1) > nprocs
 
     def harvest(running=False):
