@@ -64,6 +64,7 @@ add_library(dislocationplugin MODULE
   lammps_plugin/fix_dislocation_lattice.cpp
   lammps_plugin/fix_stress_wall_store.cpp
   lammps_plugin/fix_nve_sphere_2d.cpp
+  lammps_plugin/fix_move_ramp.cpp
   lammps_plugin/compute_coord_mean.cpp
   lammps_plugin/compute_dislocation_core.cpp
   lammps_plugin/compute_stress_wall.cpp
@@ -78,6 +79,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # these changes a value (no reassociation, no FMA contraction: results stay bitwise equal to stock)
   set_source_files_properties(lammps_plugin/pair_granular_hmt.cpp PROPERTIES
                               COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+  # fix move/ramp reproduces the decks' fix move variable formulas bitwise: no FMA contraction
+  set_source_files_properties(lammps_plugin/fix_move_ramp.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 endif()
 set_target_properties(dislocationplugin PROPERTIES PREFIX "" SUFFIX ".so")
 if(ENABLE_SANITIZERS)

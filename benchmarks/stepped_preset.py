@@ -3,13 +3,16 @@
 loop time and its sigma*_xy against plain shears of the same cases at the slow rate.
 
     /usr/bin/python3 benchmarks/stepped_preset.py --out runs/stepped --cases 0.93:0.1 0.97:0.5 ... \
-        --reference runs/rate_ladder runs/rate_val [--np 2] [--no-run]
+        --reference runs/rate_ladder runs/rate_val [--np 2] [--set VAR=VALUE ...] [--no-run]
 
 Runs the cases (python3 -m analysis.sweep run --preset paper-stepped, one case at a time on one partition of
 --np ranks), then prints a markdown table: class, the rate sigma* was measured at, relaxation and shear steps
 (both passes), the LAMMPS loop time of each pass and of the case (the sweep's summaries, run after each
 launch, are not in it), sigma*_xy/E and its error against the reference: the case sheared at the slow rate
-(a<alpha>_mu<mu>_r0.02) in the first of the --reference directories (analysis.rate_study outputs) that has it.
+(a<alpha>_mu<mu>_r0.02) in the first of the --reference directories (analysis.rate_study outputs) that has it,
+and against the paper's rate where such a directory has that case's shear stepped from 0.353 to 1e-3 1/s
+(`analysis.rate_study stepping --fast 0.353 --slow 0.001 --kappa 0.7 --settle 0.02`). --set passes deck
+variables to the sweep (both passes).
 """
 import argparse
 import subprocess
@@ -19,18 +22,27 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis.lammps_log import loop_time  # noqa: E402
 from analysis.lammps_run import ROOT  # noqa: E402
-from analysis.rate_study import case_name as ladder_name, case_result  # noqa: E402
+from analysis.rate_study import case_name as ladder_name, case_result, stepping_name  # noqa: E402
 from analysis.sweep.cases import PASS2_DIR  # noqa: E402
 from analysis.sweep.presets import STEPPED_SLOW_RATE, case_name  # noqa: E402
 from analysis.sweep.results import read_results  # noqa: E402
 
 
-def reference(alpha, mu, dirs):
+PAPER_RATE = 1e-3
+# the paper-rate reference: a shear stepped from the fast rate to the paper's (the rate study's names)
+PAPER_STEPPING = dict(fast=0.353, kappa=0.7, settle=0.02)
+
+
+def reference(dirs, name):
     for d in dirs:
-        res = case_result(Path(d) / ladder_name(alpha, mu, STEPPED_SLOW_RATE))
+        res = case_result(Path(d) / name)
         if res is not None and res["yield"] is not None:
             return res["yield"].sxy
     return None
+
+
+def error(s, ref):
+    return f"{100 * (s - ref) / ref:+.2f} %" if (ref and s) else "–"
 
 
 def main(argv=None):
@@ -39,6 +51,7 @@ def main(argv=None):
     ap.add_argument("--cases", nargs="+", required=True, metavar="ALPHA:MU")
     ap.add_argument("--reference", nargs="*", default=[], help="analysis.rate_study outputs with the slow cases")
     ap.add_argument("--np", type=int, default=2)
+    ap.add_argument("--set", action="append", default=[], metavar="VAR=VALUE", help="deck variable for both passes")
     ap.add_argument("--no-run", action="store_true", help="tabulate finished cases only")
     args = ap.parse_args(argv)
     cases = [tuple(float(x) for x in c.split(":")) for c in args.cases]
@@ -46,26 +59,27 @@ def main(argv=None):
         for alpha, mu in cases:
             subprocess.run([sys.executable, "-m", "analysis.sweep", "run", "--preset", "paper-stepped", "--out",
                             args.out, "--np", str(args.np), "--partitions", "1", "--no-progress", "--alphas",
-                            str(alpha), "--mus", str(mu)], cwd=str(ROOT), check=True)
+                            str(alpha), "--mus", str(mu)] + [f"--set={kv}" for kv in args.set],
+                           cwd=str(ROOT), check=True)
     rows = {r["case"]: r for r in read_results(Path(args.out) / "results.csv")}
     print("| α, μ | class | σ* at [1/s] | relaxation + shear steps | loop s: pass 1 + pass 2 = case | σ*_xy/E | "
-          f"vs {STEPPED_SLOW_RATE} 1/s |")
-    print("|---|---|---|---|---|---|---|")
+          f"vs {STEPPED_SLOW_RATE} 1/s | vs {PAPER_RATE:g} 1/s |")
+    print("|---|---|---|---|---|---|---|---|")
     for alpha, mu in cases:
         name = case_name(alpha, mu)
         r = rows.get(name)
         if r is None:
-            print(f"| {alpha:g}, {mu:g} | not finished | | | | | |")
+            print(f"| {alpha:g}, {mu:g} | not finished | | | | | | |")
             continue
         t1 = loop_time(Path(args.out) / name / "log.lammps")[0]
         p2 = loop_time(Path(args.out) / name / PASS2_DIR / "log.lammps")
         t2 = p2[0] if p2 else 0.0
-        ref = reference(alpha, mu, args.reference)
+        ref = reference(args.reference, ladder_name(alpha, mu, STEPPED_SLOW_RATE))
+        paper = reference(args.reference, stepping_name(alpha, mu, PAPER_RATE, **PAPER_STEPPING))
         s = r["sigma_xy_star_over_E"]
-        err = f"{100 * (s - ref) / ref:+.2f} %" if (ref and s) else "–"
         print(f"| {alpha:g}, {mu:g} | {r['class']} | {r['yield_rate']:g} | {int(r['relax_steps'])} + "
               f"{int(r['shear_steps'])} | {t1:.1f} + {t2:.1f} = {t1 + t2:.1f} | "
-              f"{format(s, '.5e') if s else 'no first drop'} | {err} |")
+              f"{format(s, '.5e') if s else 'no first drop'} | {error(s, ref)} | {error(s, paper)} |")
     return 0
 
 

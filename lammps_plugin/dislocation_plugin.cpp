@@ -13,6 +13,7 @@
 #include "compute_dislocation_core.h"
 #include "compute_stress_wall.h"
 #include "fix_dislocation_lattice.h"
+#include "fix_move_ramp.h"
 #include "fix_nve_sphere_2d.h"
 #include "fix_stress_wall_store.h"
 #include "pair_granular_hmt.h"
@@ -79,6 +80,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   make_output_line_buffered(static_cast<LAMMPS *>(lmp));
   add(reg, lmp, handle, "fix", "dislocation/lattice", "dislocated hexagonal bicrystal between wall rows",
       (void *) &fix_creator<FixDislocationLattice>);
+  add(reg, lmp, handle, "fix", "move/ramp", "rigid x motion with a smooth start ramp and turn (fix move variable's)",
+      (void *) &fix_creator<FixMoveRamp>);
   add(reg, lmp, handle, "fix", "nve/sphere/2d", "in-plane velocity-Verlet for spheres in 2d (x, y, omega_z)",
       (void *) &fix_creator<FixNVESphere2D>);
   add(reg, lmp, handle, "fix", "STRESS/WALL/STORE", "internal: wall forces for compute stress/wall",

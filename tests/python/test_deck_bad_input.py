@@ -83,6 +83,7 @@ BAD = [
     ("plugin", "/nonexistent/plugin.so", "/nonexistent/plugin.so"),
     ("pair", "hertz", "deck variable pair = hertz must be granular or granular/hmt"),
     ("integrator", "verlet", "deck variable integrator = verlet must be stock or inplane"),
+    ("wall_motion", "rigid", "deck variable wall_motion = rigid must be stock or ramp"),
 ]
 
 
