@@ -35,6 +35,10 @@ STEPPED_SETTLE = 0.02
 # 0.0706/s (25 would be a row, and every observable, every 2 steps: the shear's step 1.7x dearer); pass 2
 # samples 25 again, for the slow first drop's precursor slips
 STEPPED_FAST_SAMPLES = 5
+# pass 2 stops this much strain after its first drop: pass 1 gives the class, and the yield rule is causal
+# (the analysis finds the same first drop in a series that ends at the deck's detection, docs/accuracy-vs-cost.md
+# 5.14); about 10 series rows at 0.02/s
+STEPPED_POST_YIELD = 5e-5
 
 
 # ---- presets ------------------------------------------------------------------------------------------
@@ -61,7 +65,8 @@ PRESETS = {
         variables=dict(Nx=12, Ny=8, relax_steps=3000, relax_stop="converged", relax_min=1000, rate=0.5,
                        shear_ramp=0.005, strain=0.06, shear_stop="yield", post_yield=0.02, out_every=25,
                        snap_strain=0.02, restart_every=200),
-        second_pass=dict(rate=0.1, kappa=0.7, settle=0.002, classes=("glide",), restart_every=400),
+        second_pass=dict(rate=0.1, kappa=0.7, settle=0.002, classes=("glide",), post_yield=STEPPED_POST_YIELD,
+                         restart_every=400),
         alphas=(0.93,), mus=(0.03, 0.1),
         about="'tiny' in two passes: 0.5/s, a glide case's first drop again at 0.1/s; seconds per case",
     ),
@@ -121,6 +126,7 @@ PRESETS = {
         regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000))
                       for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
         second_pass=dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA, settle=STEPPED_SETTLE, classes=("glide",),
+                         post_yield=STEPPED_POST_YIELD,
                          restart_every=10000, variables=dict(peierls_samples=25)),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),

@@ -23,15 +23,15 @@ SEED_FILES = ("shear_start.lmp", "relax.csv", "relaxed.dump")
 SHEAR_RAMP_RE = re.compile(r"^Shear ramp: (\S+) s", re.M)
 
 
-def stepped_pass(fast_rate, gamma_fast, slow, kappa, restart_file, resume="relaxed", settle=0.0):
+def stepped_pass(fast_rate, gamma_fast, slow, kappa, restart_file, resume="relaxed", settle=0.0, post_yield="5e-4"):
     """Deck variables of a rate-stepped pass after a fast pass whose first drop came at strain gamma_fast:
-    fast_rate up to kappa*gamma_fast, then `slow` until its own first drop (5e-4 past it, capped 0.01 past
-    gamma_fast), looked for from `settle` seconds after the turn on. resume 'relaxed': from the fast pass's
-    relaxed crystal (restart_file = its relaxed.restart); 'yes': from a checkpoint of the fast shear itself,
-    before the turn."""
+    fast_rate up to kappa*gamma_fast, then `slow` until its own first drop (post_yield past it, capped 0.01
+    past gamma_fast), looked for from `settle` seconds after the turn on. resume 'relaxed': from the fast
+    pass's relaxed crystal (restart_file = its relaxed.restart); 'yes': from a checkpoint of the fast shear
+    itself, before the turn."""
     return dict(rate=fmt_num(slow), approach_rate=f"{float(fast_rate):.6g}", approach_settle=fmt_num(settle),
-                approach_strain=f"{kappa * gamma_fast:.6g}", post_yield="5e-4", strain=f"{gamma_fast + 0.01:.6g}",
-                resume=resume, restart_file=str(restart_file))
+                approach_strain=f"{kappa * gamma_fast:.6g}", post_yield=str(post_yield),
+                strain=f"{gamma_fast + 0.01:.6g}", resume=resume, restart_file=str(restart_file))
 
 
 def turn_start_strain(approach_strain, approach_rate, rate, shear_ramp):
@@ -85,7 +85,8 @@ def second_pass_case(case):
         ramp = shear_ramp_of_case(cdir)
         if ramp is None:
             raise RuntimeError(f"{cdir}: no 'Shear ramp:' line in log.lammps (a second pass needs the ramped shear)")
-        stepped = stepped_pass(fast, y["gamma"], slow, spec["kappa"], cdir / "relaxed.restart", settle=spec["settle"])
+        stepped = stepped_pass(fast, y["gamma"], slow, spec["kappa"], cdir / "relaxed.restart", settle=spec["settle"],
+                               post_yield=fmt_num(spec["post_yield"]))
         approach = float(stepped["approach_strain"])
         if approach < 0.5 * (2.0 * fast + slow) * ramp:
             # too early a first drop for the start ramp and the turn: the whole shear at the slow rate

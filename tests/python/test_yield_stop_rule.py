@@ -119,3 +119,20 @@ def test_without_after_the_early_slip_is_taken():
     s = eval(expr, {"g": g, "exp": np.exp, "sin": np.sin, "PI": np.pi})   # noqa: S307
     yp = find_yield(g, s, None, **dict(RULE, after=0.0))
     assert yp is not None and yp.gamma < 3.0e-5
+
+
+@pytest.mark.parametrize("name", sorted(set(SERIES) - {"subthreshold_ripple", "no_drop"}))
+def test_a_series_ending_at_the_detection_gives_the_same_first_drop(name):
+    # the rule is causal: the samples after the deck's halt change nothing, so a shear that only measures
+    # the first drop (the second pass of paper-stepped, post_yield 5e-5) can stop right after it
+    expr, nsteps = SERIES[name]
+    _, full = analysis_stop(expr, nsteps)
+    assert full is not None
+    steps = np.arange(0, nsteps + 1, OUT_EVERY)
+    g = steps * DG
+    s = eval(expr, {"g": g, "exp": np.exp, "sin": np.sin, "PI": np.pi})   # noqa: S307 (test-defined text)
+    cut = find_yield(g[:full.drop_index + 1], s[:full.drop_index + 1], None, **RULE)
+    assert cut is not None
+    assert (cut.index, cut.drop_index, cut.sxy, cut.gamma) == (full.index, full.drop_index, full.sxy, full.gamma)
+    # one sample fewer and the drop is not yet seen
+    assert find_yield(g[:full.drop_index], s[:full.drop_index], None, **RULE) is None
