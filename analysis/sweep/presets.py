@@ -39,6 +39,12 @@ STEPPED_FAST_SAMPLES = 5
 # (the analysis finds the same first drop in a series that ends at the deck's detection, docs/accuracy-vs-cost.md
 # 5.14); about 10 series rows at 0.02/s
 STEPPED_POST_YIELD = 5e-5
+# the relaxation's kinetic-energy bound: 10x the deck's 1e-7, 18-43 % fewer relaxation steps, sigma*_xy within
+# 0.16 % (glide) and 0.35 % (breakage) of the 1e-7 preset's on nine cases; 1e-5 put alpha 0.95, mu 0.05 at
+# +1.47 % (docs/accuracy-vs-cost.md 5.12, 5.14)
+STEPPED_RELAX_TOL_KE = 1e-6
+# its small-mu regimes keep the deck's own bound (inputs/in.dislocation.lmp), not validated at 1e-6 there
+DECK_RELAX_TOL_KE = 1e-7
 
 
 # ---- presets ------------------------------------------------------------------------------------------
@@ -115,15 +121,15 @@ PRESETS = {
     ),
     # the 'paper' study in two passes at mu >= 0.03 (analysis.sweep.second_pass): pass 1 at STEPPED_FAST_RATE
     # with the classifier's window and a checkpoint every 1000 steps; a glide case's first drop is then
-    # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation is the
-    # deck's (relax_tol_ke 1e-7: 1e-5 put alpha 0.95, mu 0.05 at +1.47 %, docs/accuracy-vs-cost.md 5.12). The
-    # small-mu regimes are those of 'paper' (one pass).
+    # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation stops at
+    # STEPPED_RELAX_TOL_KE. The small-mu regimes are those of 'paper' (one pass, the deck's relaxation bound).
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
-        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000,
+        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=STEPPED_RELAX_TOL_KE,
                        rate=STEPPED_FAST_RATE, peierls_samples=STEPPED_FAST_SAMPLES, post_yield=CLASSIFY_WINDOW,
                        snap_strain=0.01, restart_every=1000),
-        regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000))
+        regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000,
+                                      relax_tol_ke=DECK_RELAX_TOL_KE))
                       for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
         second_pass=dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA, settle=STEPPED_SETTLE, classes=("glide",),
                          post_yield=STEPPED_POST_YIELD,

@@ -8,6 +8,8 @@
     the atom types               inputs/include/geometry.lmp, analysis/atom_types.py, fix dislocation/lattice's
                                  defaults
     the parameter ranges         inputs/include/check_params.lmp against the checks of the styles that take them
+    the deck's relaxation bound  inputs/in.dislocation.lmp (relax_tol_ke), analysis/sweep/presets.py
+                                 (DECK_RELAX_TOL_KE, which paper-stepped's small-mu regimes keep)
 """
 import re
 from pathlib import Path
@@ -129,3 +131,11 @@ def test_parameter_ranges_agree(var, source, cvar):
     ccond = re.search(rf"if \((.*\b{c}\s*[<>].*?)\)\s*(?:error|\n)", cpp)[1]
     cpp_set = {(op, float(b)) for op, b in re.findall(rf"\b{c}\s*{CMP}", ccond)}
     assert deck_set and deck_set == cpp_set, (cond, ccond)
+
+
+def test_the_decks_relaxation_bound_has_one_source():
+    from analysis.sweep.presets import DECK_RELAX_TOL_KE, PRESETS
+    m = re.search(r"^variable relax_tol_ke\s+index\s+(\S+)", (ROOT / "inputs" / "in.dislocation.lmp").read_text(), re.M)
+    assert m and float(m[1]) == DECK_RELAX_TOL_KE
+    regimes = PRESETS["paper-stepped"]["regimes"]
+    assert regimes and all(extra["relax_tol_ke"] == DECK_RELAX_TOL_KE for _, extra in regimes)
