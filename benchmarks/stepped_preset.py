@@ -22,15 +22,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis.lammps_log import loop_time  # noqa: E402
 from analysis.lammps_run import ROOT  # noqa: E402
-from analysis.rate_study import case_name as ladder_name, case_result, stepping_name  # noqa: E402
+from analysis.rate_study import PAPER_RATE, case_name as ladder_name, case_result, stepping_name  # noqa: E402
 from analysis.sweep.cases import PASS2_DIR  # noqa: E402
-from analysis.sweep.presets import STEPPED_SLOW_RATE, case_name  # noqa: E402
+from analysis.sweep.presets import (STEPPED_FAST_RATE, STEPPED_KAPPA, STEPPED_SETTLE, STEPPED_SLOW_RATE,  # noqa: E402
+                                    case_name)
 from analysis.sweep.results import read_results  # noqa: E402
 
-
-PAPER_RATE = 1e-3
-# the paper-rate reference: a shear stepped from the fast rate to the paper's (the rate study's names)
-PAPER_STEPPING = dict(fast=0.353, kappa=0.7, settle=0.02)
+# the paper-rate reference: a shear stepped as the preset's pass 2, but to the paper's rate (rate study names)
+PAPER_STEPPING = dict(fast=STEPPED_FAST_RATE, kappa=STEPPED_KAPPA, settle=STEPPED_SETTLE)
 
 
 def reference(dirs, name):
