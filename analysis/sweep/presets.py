@@ -2,6 +2,7 @@
 of a grid ({'name', 'dir', 'deck', 'preset', 'variables'}) that the rest of analysis.sweep passes around."""
 from pathlib import Path
 
+from ..classify import CLASSIFIER_DEFAULTS
 from ..lammps_run import ROOT
 
 DECK_MAIN = ROOT / "inputs" / "in.dislocation.lmp"
@@ -45,6 +46,9 @@ STEPPED_POST_YIELD = 5e-5
 STEPPED_RELAX_TOL_KE = 1e-6
 # its small-mu regimes keep the deck's own bound (inputs/in.dislocation.lmp), not validated at 1e-6 there
 DECK_RELAX_TOL_KE = 1e-7
+# pass 1's window ends once the classifier's breakage test holds (the deck's breakage_stop): the class cannot
+# change after that, and a breakage case's sigma* comes from its first drop (docs/accuracy-vs-cost.md 5.15)
+STEPPED_BREAKAGE_STOP = CLASSIFIER_DEFAULTS["dz_threshold"]
 
 
 # ---- presets ------------------------------------------------------------------------------------------
@@ -127,7 +131,7 @@ PRESETS = {
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=STEPPED_RELAX_TOL_KE,
                        rate=STEPPED_FAST_RATE, peierls_samples=STEPPED_FAST_SAMPLES, post_yield=CLASSIFY_WINDOW,
-                       snap_strain=0.01, restart_every=1000),
+                       breakage_stop=STEPPED_BREAKAGE_STOP, snap_strain=0.01, restart_every=1000),
         regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000,
                                       relax_tol_ke=DECK_RELAX_TOL_KE))
                       for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),

@@ -25,10 +25,22 @@ def summarize_case(case_dir, **thresholds):
     block["wall_time_s"] = lt[0] if lt else None
     block["ranks"] = lt[1] if lt else None
     block["case"] = read_json(cdir / "case.json")
+    _check_breakage_stop(cdir, block)
     summary["sweep"] = block
     summary = json_safe(summary)
     write_json_atomic(summary, cdir / "summary.json")
     return summary
+
+
+def _check_breakage_stop(cdir, block):
+    """A shear run with -var breakage_stop D may have ended its window once D_Z > D: its class holds for a
+    dz_threshold <= D only (above D the rest of the window could have mattered)."""
+    stop = float(((block.get("case") or {}).get("variables") or {}).get("breakage_stop", 0))
+    dz_threshold = block["thresholds"]["dz_threshold"]
+    if stop > 0 and dz_threshold > stop and block["dz_per_column"] > stop:
+        raise ValueError(f"{cdir}: its shear may have been ended by breakage_stop {stop:g} (contact ends changed per "
+                         f"column {block['dz_per_column']:.4g}); it cannot be classified with dz_threshold "
+                         f"{dz_threshold:g} > {stop:g}: run it again with breakage_stop 0 or >= {dz_threshold:g}")
 
 
 def summary_is_current(case_dir):

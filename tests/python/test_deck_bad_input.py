@@ -59,6 +59,8 @@ BAD = [
     ("shear_stop", "soon", "deck variable shear_stop = soon must be strain or yield"),
     ("yield_drop", "1.5", "deck variable yield_drop = 1.5 must lie in [0, 1)"),
     ("post_yield", "0", "deck variable post_yield = 0 must be > 0"),
+    ("breakage_stop", "-0.5", "deck variable breakage_stop = -0.5 must be >= 0 (contact ends per lattice column; 0: off)"),
+    ("breakage_stop", "yes", "Expected floating point parameter instead of 'yes'", "breakage_stop_must_be_a_number"),
     ("yield_after", "-1", "deck variable yield_after = -1 must be >= 0"),
     ("yield_floor", "-1e-7", "deck variable yield_floor = -1e-7 must be >= 0"),
     ("shear_ramp", "-0.01", "deck variable shear_ramp = -0.01 must be >= 0"),
