@@ -22,27 +22,39 @@ neighbours of the bulk but get no psi6 of their own. Particles with no neighbour
     psi6_summary(frame) -> {"local": ..., "global": ..., "n": ..., "r_cut": ...}
 """
 import numpy as np
+from scipy.spatial import cKDTree
 
 from .atom_types import BULK_TYPES
 from .core import lattice_spacing
 
 
-def neighbour_pairs(x, y, length, r_cut, chunk=512):
-    """(i, j, dx, dy) for all ordered pairs within r_cut, x minimum image over length (chunked, O(N^2))."""
-    n = len(x)
-    out_i, out_j, out_dx, out_dy = [], [], [], []
-    for start in range(0, n, chunk):
-        sl = slice(start, min(n, start + chunk))
-        dx = x[None, :] - x[sl, None]
-        dx -= length * np.rint(dx / length)
-        dy = y[None, :] - y[sl, None]
-        r2 = dx * dx + dy * dy
-        ii, jj = np.nonzero((r2 < r_cut * r_cut) & (r2 > 0.0))
-        out_i.append(ii + start)
-        out_j.append(jj)
-        out_dx.append(dx[ii, jj])
-        out_dy.append(dy[ii, jj])
-    return (np.concatenate(out_i), np.concatenate(out_j), np.concatenate(out_dx), np.concatenate(out_dy))
+def neighbour_pairs(x, y, length, r_cut):
+    """(i, j, dx, dy) for all ordered pairs within r_cut (0 < |r_ij| < r_cut), x minimum image over length, in
+    (i, j) order; dx, dy = r_j - r_i. A k-d tree (x periodic) proposes the candidates within a slightly larger
+    radius; the test itself is the direct one on dx = x_j - x_i - length*rint((x_j - x_i)/length), so the
+    pairs and their order are those of the all-pairs search."""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    if len(x) == 0:
+        empty = np.zeros(0, int)
+        return empty, empty, np.zeros(0), np.zeros(0)
+    xs = np.mod(x - x.min(), length)
+    xs[xs >= length] = 0.0                      # (mod can round up to length itself)
+    ys = y - y.min()
+    # y is not periodic: a box taller than the crystal by more than two search radii never wraps a pair
+    reach = r_cut * (1.0 + 1e-6)
+    tree = cKDTree(np.column_stack([xs, ys]), boxsize=[length, float(ys.max()) + 3.0 * reach])
+    pairs = tree.query_pairs(reach, output_type="ndarray")
+    i = np.concatenate([pairs[:, 0], pairs[:, 1]])
+    j = np.concatenate([pairs[:, 1], pairs[:, 0]])
+    dx = x[j] - x[i]
+    dx -= length * np.rint(dx / length)
+    dy = y[j] - y[i]
+    r2 = dx * dx + dy * dy
+    keep = (r2 < r_cut * r_cut) & (r2 > 0.0)
+    i, j, dx, dy = i[keep], j[keep], dx[keep], dy[keep]
+    order = np.lexsort((j, i))
+    return i[order], j[order], dx[order], dy[order]
 
 
 def psi6_frame(frame, r_cut=None, bulk_types=BULK_TYPES, spacing=None):

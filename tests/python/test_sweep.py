@@ -20,7 +20,7 @@ if str(ROOT) not in sys.path:
 
 from analysis.classify import classify_series  # noqa: E402
 from analysis.coordination import geometric_zbar  # noqa: E402
-from analysis.hexatic import psi6_summary  # noqa: E402
+from analysis.hexatic import neighbour_pairs, psi6_summary  # noqa: E402
 from analysis.sweep import muc, presets  # noqa: E402
 from analysis.sweep.cases import is_finished  # noqa: E402
 from analysis.sweep.launch import layout, write_driver  # noqa: E402
@@ -358,6 +358,34 @@ def test_psi6_perfect_and_disordered():
     assert perfect["n"] == 200
     disordered = psi6_summary(_hex_frame(noise=0.25))
     assert disordered["local"] < 0.8
+
+
+def _all_pairs(x, y, length, r_cut):
+    """The definition neighbour_pairs implements: every ordered pair with 0 < |r_j - r_i| < r_cut, x minimum
+    image, in (i, j) order."""
+    dx = x[None, :] - x[:, None]
+    dx -= length * np.rint(dx / length)
+    dy = y[None, :] - y[:, None]
+    r2 = dx * dx + dy * dy
+    i, j = np.nonzero((r2 < r_cut * r_cut) & (r2 > 0.0))
+    return i, j, dx[i, j], dy[i, j]
+
+
+@pytest.mark.parametrize("noise", [0.0, 0.05, 0.3])
+def test_neighbour_pairs_are_the_all_pairs_search(noise):
+    """The k-d tree search gives the all-pairs result element for element (the order sets psi6's sums),
+    also with atoms outside the periodic box, a duplicated position and pairs near r_cut."""
+    f = _hex_frame(nx=30, ny=12, noise=noise, seed=3)
+    x, y = np.asarray(f["columns"]["x"], float), np.asarray(f["columns"]["y"], float)
+    length = float(f["box"][0, 1] - f["box"][0, 0])
+    x[:5] += length                 # unwrapped atoms, as between reneighbourings
+    x[7] = x[8]
+    y[7] = y[8]
+    for r_cut in (1.2e-3, 1.0e-3, 1.0e-3 * (1 + 1e-12), 2.0e-3):     # (a = 1e-3: the lattice bonds sit at r_cut)
+        got, want = neighbour_pairs(x, y, length, r_cut), _all_pairs(x, y, length, r_cut)
+        assert len(want[0]) > 0
+        for g, w in zip(got, want):
+            assert np.array_equal(g, w)
 
 
 def test_bisection_finds_muc_within_tol():
