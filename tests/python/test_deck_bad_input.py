@@ -61,6 +61,7 @@ BAD = [
     ("post_yield", "0", "deck variable post_yield = 0 must be > 0"),
     ("breakage_stop", "-0.5", "deck variable breakage_stop = -0.5 must be >= 0 (contact ends per lattice column; 0: off)"),
     ("breakage_stop", "yes", "Expected floating point parameter instead of 'yes'", "breakage_stop_must_be_a_number"),
+    ("breakage_stop", "0.5", "deck variable breakage_stop = 0.5 needs shear_stop yield (it ends the post-yield window)"),
     ("yield_after", "-1", "deck variable yield_after = -1 must be >= 0"),
     ("yield_floor", "-1e-7", "deck variable yield_floor = -1e-7 must be >= 0"),
     ("shear_ramp", "-0.01", "deck variable shear_ramp = -0.01 must be >= 0"),
