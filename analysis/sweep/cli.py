@@ -113,7 +113,10 @@ def cmd_aggregate(args):
         th["dz_threshold"] = args.dz_threshold
     if args.psi6_threshold is not None:
         th["psi6_threshold"] = args.psi6_threshold
-    path, rows = aggregate(args.out, args.csv, **th)
+    try:
+        path, rows = aggregate(args.out, args.csv, **th)
+    except ValueError as exc:    # a threshold that a case's own stop rule makes unanswerable (results.py)
+        raise SystemExit(f"analysis.sweep aggregate: {exc}")
     print(path)
     return 0
 

@@ -8,6 +8,9 @@ the first drop (so D = 0.5 ends the shear at the drop), and 1.5 only inside the 
 there). At alpha 0.93, mu 0.1 it glides: D_Z stays below 0.5, and the run must be the one without the rule.
 """
 import json
+import shutil
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -99,3 +102,16 @@ def test_reclassifying_above_the_bound_is_refused(runs):
     assert summarize_case(cdir)["sweep"]["class"] == "breakage"
     with pytest.raises(ValueError, match="breakage_stop 0.5"):
         summarize_case(cdir, dz_threshold=2.0)
+
+
+def test_aggregate_above_the_bound_names_the_case(runs, tmp_path):
+    """The sweep's CLI refuses such a threshold with the message and exit status 1, not a traceback."""
+    case = tmp_path / "sweep" / "a0.97_mu0.5"
+    shutil.copytree(runs["break_stop"]["dir"], case)
+    (case / "case.json").write_text(json.dumps({"variables": {"breakage_stop": "0.5"}}))
+    proc = subprocess.run([sys.executable, "-m", "analysis.sweep", "aggregate", "--out", str(tmp_path / "sweep"),
+                           "--dz-threshold", "2.0"], cwd=str(ROOT), capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1
+    assert "breakage_stop 0.5" in proc.stderr and str(case) in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "sweep" / "results.csv").exists()
