@@ -51,6 +51,9 @@ BAD = [
     ("relax_tol_sxy", "-1", "deck variable relax_tol_sxy = -1 must be > 0"),
     ("relax_damp", "-1", "deck variable relax_damp = -1 must be >= 0 (a drag rate in 1/s)"),
     ("relax_damp", "fast", "Expected floating point parameter instead of 'fast'", "relax_damp_must_be_a_number"),
+    ("relax_damp_from", "-1", "deck variable relax_damp_from = -1 must be an integer >= 0"),
+    ("relax_damp_from", "soon", "Expected floating point parameter instead of 'soon'", "relax_damp_from_must_be_a_number"),
+    ("relax_damp_from", "50", "deck variable relax_damp_from = 50 needs relax_damp > 0 (it delays the drag)"),
     ("damping", "bogus", "deck variable damping = bogus must be paper or restitution"),
     ("dislocation", "maybe", "deck variable dislocation = maybe must be yes or no"),
     ("resume", "perhaps", "deck variable resume = perhaps must be yes, no or relaxed"),
@@ -116,6 +119,22 @@ def test_bad_rate_stepping_is_rejected(tmp_path, extra, message):
                     **extra)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 1 and f"ERROR: deck variable {message}" in out, out[-1500:]
+    assert not (tmp_path / "shear.csv").exists()
+
+
+@pytest.mark.parametrize("extra,message", [
+    (dict(relax_damp_from=100), "relax_damp_from = 100 must be < relax_steps = 100"),
+    (dict(relax_damp_from=2000, relax_stop="converged", relax_min=1000, relax_steps=5000),
+     "relax_damp_from = 2000 must be < relax_min = 1000 (the converged rule would end the relaxation before the drag)"),
+    (dict(relax_damp_from="2.5"), "Expected integer parameter instead of '2.5'"),
+], ids=["past the relaxation", "past relax_min", "not an integer"])
+def test_bad_delayed_drag_is_rejected(tmp_path, extra, message):
+    """relax_damp_from must fall inside the relaxation, before the converged rule may end it."""
+    proc = run_case(tmp_path, check=False, **{**dict(Nx=10, Ny=6, relax_steps=100, rate=1.0, strain=0.001,
+                                                     relax_damp=250), **extra})
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 1 and message in out, out[-1500:]
+    assert "Fix dislocation/lattice:" not in out
     assert not (tmp_path / "shear.csv").exists()
 
 
