@@ -46,6 +46,15 @@ STEPPED_POST_YIELD = 5e-5
 STEPPED_RELAX_TOL_KE = 1e-6
 # its small-mu regimes keep the deck's own bound (inputs/in.dislocation.lmp), not validated at 1e-6 there
 DECK_RELAX_TOL_KE = 1e-7
+# a drag on the bulk (relax_damp, 1/s) from relax_damp_from steps into the relaxation on: the core has formed
+# by then (within 1000 steps at alpha 0.93, mu 0.1) and what is left is the walls' breathing mode, which the
+# drag removes; the rule then ends the relaxation at the deck's relax_min (10000) instead of 12 000-69 000
+# steps later. sigma*_xy is that of the undamped relaxation to 0.21 % on nine cases, a drag twice as strong
+# gives the same to 0.06 %, and where the undamped rule's ringing moved the first drop (1.7-11 %) the drag
+# gives a 300 000-step relaxation's to 0.05-2.3 % (docs/accuracy-vs-cost.md 5.17). From step 0 on it reached
+# another state (5.5).
+STEPPED_RELAX_DAMP = 250.0
+STEPPED_RELAX_DAMP_FROM = 5000
 # pass 1's window ends once the classifier's breakage test holds (the deck's breakage_stop): the class cannot
 # change after that, and a breakage case's sigma* comes from its first drop (docs/accuracy-vs-cost.md 5.15)
 STEPPED_BREAKAGE_STOP = CLASSIFIER_DEFAULTS["dz_threshold"]
@@ -125,15 +134,17 @@ PRESETS = {
     ),
     # the 'paper' study in two passes at mu >= 0.03 (analysis.sweep.second_pass): pass 1 at STEPPED_FAST_RATE
     # with the classifier's window and a checkpoint every 1000 steps; a glide case's first drop is then
-    # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation stops at
-    # STEPPED_RELAX_TOL_KE. The small-mu regimes are those of 'paper' (one pass, the deck's relaxation bound).
+    # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation is damped
+    # from STEPPED_RELAX_DAMP_FROM steps on and stops at STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
+    # 'paper' (one pass, the deck's undamped relaxation and its bound).
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=STEPPED_RELAX_TOL_KE,
                        rate=STEPPED_FAST_RATE, peierls_samples=STEPPED_FAST_SAMPLES, post_yield=CLASSIFY_WINDOW,
-                       breakage_stop=STEPPED_BREAKAGE_STOP, snap_strain=0.01, restart_every=1000),
+                       breakage_stop=STEPPED_BREAKAGE_STOP, snap_strain=0.01, restart_every=1000,
+                       relax_damp=STEPPED_RELAX_DAMP, relax_damp_from=STEPPED_RELAX_DAMP_FROM),
         regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000,
-                                      relax_tol_ke=DECK_RELAX_TOL_KE))
+                                      relax_tol_ke=DECK_RELAX_TOL_KE, relax_damp=0, relax_damp_from=0))
                       for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
         second_pass=dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA, settle=STEPPED_SETTLE, classes=("glide",),
                          post_yield=STEPPED_POST_YIELD,

@@ -15,7 +15,8 @@ from analysis.lammps_run import ROOT
 from analysis.series import read_series, wall_mean
 from analysis.sweep.cases import PASS2_DIR, restart_step
 from analysis.sweep.presets import (DECK_RELAX_TOL_KE, PRESETS, STEPPED_FAST_RATE, STEPPED_KAPPA,
-                                    STEPPED_RELAX_TOL_KE, STEPPED_SLOW_RATE, grid_cases, make_case)
+                                    STEPPED_RELAX_DAMP, STEPPED_RELAX_DAMP_FROM, STEPPED_RELAX_TOL_KE,
+                                    STEPPED_SLOW_RATE, grid_cases, make_case)
 from analysis.sweep.results import read_results
 from analysis.sweep.second_pass import shear_ramp_of_case, turn_start_strain
 from analysis.yield_point import find_yield, yield_rule_of_case
@@ -128,8 +129,11 @@ def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_
         if mu <= 0.01:      # the small-mu regimes of 'paper': one pass at their rate, the deck's relaxation
             assert "second_pass" not in c and not c.get("keep_restarts") and v["rate"] in ("0.001", "0.003")
             assert float(v["relax_tol_ke"]) == DECK_RELAX_TOL_KE
+            assert float(v["relax_damp"]) == 0 and int(v["relax_damp_from"]) == 0
         else:
             assert float(v["relax_tol_ke"]) == STEPPED_RELAX_TOL_KE
+            assert float(v["relax_damp"]) == STEPPED_RELAX_DAMP
+            assert int(v["relax_damp_from"]) == STEPPED_RELAX_DAMP_FROM
             assert c["second_pass"]["rate"] == STEPPED_SLOW_RATE and c["keep_restarts"]
             assert v["rate"] == "0.353" and v["restart_every"] == "1000" and v["peierls_samples"] == "5"
             assert c["second_pass"]["variables"] == {"peierls_samples": 25}

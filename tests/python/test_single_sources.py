@@ -10,6 +10,7 @@
     the parameter ranges         inputs/include/check_params.lmp against the checks of the styles that take them
     the deck's relaxation bound  inputs/in.dislocation.lmp (relax_tol_ke), analysis/sweep/presets.py
                                  (DECK_RELAX_TOL_KE, which paper-stepped's small-mu regimes keep)
+    the deck's relax_min         inputs/in.dislocation.lmp; paper-stepped keeps it and starts its drag before it
 """
 import re
 from pathlib import Path
@@ -139,3 +140,12 @@ def test_the_decks_relaxation_bound_has_one_source():
     assert m and float(m[1]) == DECK_RELAX_TOL_KE
     regimes = PRESETS["paper-stepped"]["regimes"]
     assert regimes and all(extra["relax_tol_ke"] == DECK_RELAX_TOL_KE for _, extra in regimes)
+
+
+def test_the_stepped_drag_starts_before_the_decks_relax_min():
+    """The deck refuses relax_damp_from >= relax_min (the rule could end the relaxation before the drag): the
+    preset leaves relax_min at the deck's default, so its drag must start before that."""
+    from analysis.sweep.presets import PRESETS, STEPPED_RELAX_DAMP_FROM
+    m = re.search(r"^variable relax_min\s+index\s+(\S+)", (ROOT / "inputs" / "in.dislocation.lmp").read_text(), re.M)
+    assert "relax_min" not in PRESETS["paper-stepped"]["variables"]
+    assert m and 0 < STEPPED_RELAX_DAMP_FROM < int(m[1])
