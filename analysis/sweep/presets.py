@@ -36,6 +36,9 @@ STEPPED_SETTLE = 0.02
 # 0.0706/s (25 would be a row, and every observable, every 2 steps: the shear's step 1.7x dearer); pass 2
 # samples 25 again, for the slow first drop's precursor slips
 STEPPED_FAST_SAMPLES = 5
+# the fast deck's own sampling (inputs/in.fast.lmp's peierls_samples default), which pass 2 and the small-mu
+# regimes go back to
+FAST_DECK_SAMPLES = 25
 # pass 2 stops this much strain after its first drop: pass 1 gives the class, and the yield rule is causal
 # (the analysis finds the same first drop in a series that ends at the deck's detection, docs/accuracy-vs-cost.md
 # 5.14); about 10 series rows at 0.02/s
@@ -136,7 +139,7 @@ PRESETS = {
     # with the classifier's window and a checkpoint every 1000 steps; a glide case's first drop is then
     # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation is damped
     # from STEPPED_RELAX_DAMP_FROM steps on and stops at STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
-    # 'paper' (one pass, the deck's undamped relaxation and its bound).
+    # 'paper' (one pass, the deck's undamped relaxation, its bound and its sampling: tests/python/test_second_pass.py).
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=STEPPED_RELAX_TOL_KE,
@@ -144,11 +147,12 @@ PRESETS = {
                        breakage_stop=STEPPED_BREAKAGE_STOP, snap_strain=0.01, restart_every=1000,
                        relax_damp=STEPPED_RELAX_DAMP, relax_damp_from=STEPPED_RELAX_DAMP_FROM),
         regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000,
-                                      relax_tol_ke=DECK_RELAX_TOL_KE, relax_damp=0, relax_damp_from=0))
+                                      relax_tol_ke=DECK_RELAX_TOL_KE, relax_damp=0, relax_damp_from=0,
+                                      peierls_samples=FAST_DECK_SAMPLES, breakage_stop=0))
                       for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
         second_pass=dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA, settle=STEPPED_SETTLE, classes=("glide",),
                          post_yield=STEPPED_POST_YIELD,
-                         restart_every=10000, variables=dict(peierls_samples=25)),
+                         restart_every=10000, variables=dict(peierls_samples=FAST_DECK_SAMPLES)),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
         about=f"the 'paper' preset with, at mu >= 0.03, two passes: {STEPPED_FAST_RATE}/s "

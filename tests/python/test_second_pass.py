@@ -4,6 +4,7 @@ at the slow rate after it; the results row takes the slow first drop and the fas
 nothing; the paper-stepped preset gives a second pass to the mu >= 0.03 cases only."""
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -14,7 +15,7 @@ import pytest
 from analysis.lammps_run import ROOT
 from analysis.series import read_series, wall_mean
 from analysis.sweep.cases import PASS2_DIR, restart_step
-from analysis.sweep.presets import (DECK_RELAX_TOL_KE, PRESETS, STEPPED_FAST_RATE, STEPPED_KAPPA,
+from analysis.sweep.presets import (DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, STEPPED_FAST_RATE, STEPPED_KAPPA,
                                     STEPPED_RELAX_DAMP, STEPPED_RELAX_DAMP_FROM, STEPPED_RELAX_TOL_KE,
                                     STEPPED_SLOW_RATE, grid_cases, make_case)
 from analysis.sweep.results import read_results
@@ -120,6 +121,34 @@ def test_rerun_changes_nothing(two_pass):
     assert {p: p.stat().st_mtime_ns for p in out.glob("*/**/done.json")} == stamps
 
 
+def deck_defaults():
+    """The index variables' defaults of the fast deck (its own first, then the main deck's it includes)."""
+    out = {}
+    for deck in ("in.fast.lmp", "in.dislocation.lmp"):
+        for name, value in re.findall(r"^variable\s+(\w+)\s+index\s+(\S+)", (ROOT / "inputs" / deck).read_text(), re.M):
+            out.setdefault(name, value)
+    return out
+
+
+def same_value(a, b):
+    try:
+        return float(a) == float(b)
+    except ValueError:
+        return str(a) == str(b)
+
+
+def test_paper_stepped_small_mu_cases_are_those_of_paper(tmp_path):
+    """At mu <= 0.01 paper-stepped runs the 'paper' preset's case: every deck variable the same (a variable
+    that one of them leaves unset has the deck's default), so also its sampling and undamped relaxation."""
+    defaults = deck_defaults()
+    for mu in (0.0, 1e-4, 1e-3, 3e-3, 0.01):
+        a = make_case(tmp_path / "a", 0.95, mu, "paper")["variables"]
+        b = make_case(tmp_path / "b", 0.95, mu, "paper-stepped")["variables"]
+        for k in sorted(set(a) | set(b)):
+            assert same_value(a.get(k, defaults[k]), b.get(k, defaults[k])), (mu, k, a.get(k), b.get(k))
+    assert defaults["peierls_samples"] == str(FAST_DECK_SAMPLES)
+
+
 def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_path):
     assert (STEPPED_FAST_RATE, STEPPED_SLOW_RATE, STEPPED_KAPPA) == (0.353, 0.02, 0.7)
     cases = grid_cases(tmp_path, "paper-stepped")
@@ -136,6 +165,6 @@ def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_
             assert int(v["relax_damp_from"]) == STEPPED_RELAX_DAMP_FROM
             assert c["second_pass"]["rate"] == STEPPED_SLOW_RATE and c["keep_restarts"]
             assert v["rate"] == "0.353" and v["restart_every"] == "1000" and v["peierls_samples"] == "5"
-            assert c["second_pass"]["variables"] == {"peierls_samples": 25}
+            assert c["second_pass"]["variables"] == {"peierls_samples": FAST_DECK_SAMPLES}
     ctrl = make_case(tmp_path, 0.93, 0.0, "paper-stepped", dislocation="no")
     assert ctrl["variables"]["rate"] == "0.353" and ctrl["second_pass"]
