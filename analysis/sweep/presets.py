@@ -139,7 +139,8 @@ PRESETS = {
     # with the classifier's window and a checkpoint every 1000 steps; a glide case's first drop is then
     # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation is damped
     # from STEPPED_RELAX_DAMP_FROM steps on and stops at STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
-    # 'paper' (one pass, the deck's undamped relaxation, its bound and its sampling: tests/python/test_second_pass.py).
+    # 'paper' (one pass, the deck's undamped relaxation, its bound and its sampling: tests/python/test_second_pass.py;
+    # the drag moved one of ten small-mu cases by -8 %, docs/accuracy-vs-cost.md 5.17).
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=STEPPED_RELAX_TOL_KE,
