@@ -5,6 +5,7 @@ analysis.lammps_run, which reads LMP_BINARY, DISLOCATION_PLUGIN, MPIEXEC from th
 or falls back to the bootstrap's locations.
 """
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -17,6 +18,16 @@ if str(ROOT) not in sys.path:
 from analysis.lammps_run import run_case, run_lammps, run_script  # noqa: E402,F401
 
 INCLUDE = ROOT / "inputs" / "include"
+
+
+def deck_defaults():
+    """The index variables' defaults of the fast deck: its own first, then those of the main deck it includes
+    (LAMMPS keeps the first definition of an index variable)."""
+    out = {}
+    for deck in ("in.fast.lmp", "in.dislocation.lmp"):
+        for name, value in re.findall(r"^variable\s+(\w+)\s+index\s+(\S+)", (ROOT / "inputs" / deck).read_text(), re.M):
+            out.setdefault(name, value)
+    return out
 
 
 def box_script(nx, ny, alpha, d, boundary="p f p", atom_style="sphere", dimension=2, ntypes=3,

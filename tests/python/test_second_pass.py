@@ -4,7 +4,6 @@ at the slow rate after it; the results row takes the slow first drop and the fas
 nothing; the paper-stepped preset gives a second pass to the mu >= 0.03 cases only."""
 import json
 import os
-import re
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +12,7 @@ import numpy as np
 import pytest
 
 from analysis.lammps_run import ROOT
+from lmp_helpers import deck_defaults
 from analysis.series import read_series, wall_mean
 from analysis.sweep.cases import PASS2_DIR, restart_step
 from analysis.sweep.presets import (DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, STEPPED_FAST_RATE, STEPPED_KAPPA,
@@ -119,15 +119,6 @@ def test_rerun_changes_nothing(two_pass):
     proc = sweep(out)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert {p: p.stat().st_mtime_ns for p in out.glob("*/**/done.json")} == stamps
-
-
-def deck_defaults():
-    """The index variables' defaults of the fast deck (its own first, then the main deck's it includes)."""
-    out = {}
-    for deck in ("in.fast.lmp", "in.dislocation.lmp"):
-        for name, value in re.findall(r"^variable\s+(\w+)\s+index\s+(\S+)", (ROOT / "inputs" / deck).read_text(), re.M):
-            out.setdefault(name, value)
-    return out
 
 
 def same_value(a, b):

@@ -146,6 +146,6 @@ def test_the_stepped_drag_starts_before_the_decks_relax_min():
     """The deck refuses relax_damp_from >= relax_min (the rule could end the relaxation before the drag): the
     preset leaves relax_min at the deck's default, so its drag must start before that."""
     from analysis.sweep.presets import PRESETS, STEPPED_RELAX_DAMP_FROM
-    m = re.search(r"^variable relax_min\s+index\s+(\S+)", (ROOT / "inputs" / "in.dislocation.lmp").read_text(), re.M)
+    from lmp_helpers import deck_defaults
     assert "relax_min" not in PRESETS["paper-stepped"]["variables"]
-    assert m and 0 < STEPPED_RELAX_DAMP_FROM < int(m[1])
+    assert 0 < STEPPED_RELAX_DAMP_FROM < int(deck_defaults()["relax_min"])
