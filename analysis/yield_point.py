@@ -26,7 +26,8 @@ series without a deck rule: a 5 % drop above a floor of 10 times the noise of th
 as the robust scale of second differences, 1.4826*MAD(diff2)/sqrt(6) (a straight or gently curved rise has
 second differences ~0, white noise of std sigma has std sqrt(6)*sigma; the largest drawdown of N white-noise
 samples is ~6.5 sigma for N = 1e3, ~7.7 sigma for N = 1e4, so k = 10 keeps pure noise from reading as a
-yield). Every yield point reports its drop and drop/noise.
+yield). Every yield point reports its drop and drop/noise, and the largest earlier drawdown over the
+threshold: near 1, an earlier slip only just stayed under it, and the yield point is fragile.
 
 No drop found -> None ("no yield"); fewer than min_points (default 8) usable samples -> None as well.
 CLI:  /usr/bin/python3 -m analysis.yield_point runs/case/shear.csv [--drop-frac 0.05 ...]  (prints JSON)
@@ -59,6 +60,10 @@ class YieldPoint:
     noise: float          # noise estimate of the early series (estimate_noise)
     drop: float           # M - s at the drop row
     drop_over_noise: float  # drop / noise (inf for a noise-free series)
+    # the largest drawdown over threshold among the earlier samples that could have been the drop (past
+    # `after`, risen, below an earlier running maximum than the drop's): near 1, a slip just under the
+    # threshold came first, and the yield point hangs on it
+    earlier_drop_over_threshold: float = 0.0
 
     def as_dict(self):
         return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in asdict(self).items()}
@@ -135,9 +140,15 @@ def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k
     p = int(peak[first])
     i, j = int(rows[p]), int(rows[first])
     drop = float(drawdown[first])
+    # samples falling from an earlier maximum than the drop's own (the drop's own fall toward the threshold is
+    # not an earlier slip)
+    could = ((rise > thr) & (gamma[rows] > after) & (peak < p))[:first]
+    ratio = np.divide(drawdown[:first], thr[:first], out=np.zeros(first), where=thr[:first] > 0)
+    earlier = float(ratio[could].max()) if could.any() else 0.0
     return YieldPoint(index=i, gamma=float(gamma[i]), sxy=float(sxy[i]), syy=float(syy_arr[i]),
                       drop_index=j, drop_gamma=float(gamma[j]), threshold=float(thr[first]), noise=noise,
-                      drop=drop, drop_over_noise=drop / noise if noise > 0 else float("inf"))
+                      drop=drop, drop_over_noise=drop / noise if noise > 0 else float("inf"),
+                      earlier_drop_over_threshold=earlier)
 
 
 def yield_rule_of_case(case_dir):

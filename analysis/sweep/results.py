@@ -64,7 +64,8 @@ def ensure_summary(case_dir, **thresholds):
 CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate", "yield_rate", "sigma_xy_star_over_E",
                "sigma_yy_star_over_E", "ratio", "gamma_star", "sigma_xy_max_over_E", "Zbar_start", "Zbar_at_0.13", "Zbar_end",
                "gamma_end", "dZbar_max", "dZ_per_column", "psi6_drop_per_column", "psi6_relaxed", "psi6_end", "class", "wall_time_s", "ranks",
-               "relax_steps", "shear_steps", "drop_over_E", "drop_over_noise", "sigma_xy_star_drop1pct",
+               "relax_steps", "shear_steps", "drop_over_E", "drop_over_noise", "earlier_drop_over_threshold",
+               "sigma_xy_star_drop1pct",
                "sigma_xy_star_drop5pct")
 ALT_DROP_FRACS = (0.01, 0.05)   # the rule's drop fraction changed, other parameters kept: the choice's effect
 
@@ -84,6 +85,7 @@ def _yield_columns(case_dir, s):
             "ratio": (sxy / syy) if (sxy is not None and syy) else None,
             "gamma_star": y["gamma"] if y else None,
             "drop_over_E": y.get("drop") if y else None, "drop_over_noise": y.get("drop_over_noise") if y else None,
+            "earlier_drop_over_threshold": y.get("earlier_drop_over_threshold") if y else None,
             "sigma_xy_star_drop1pct": alt[0.01], "sigma_xy_star_drop5pct": alt[0.05]}
 
 

@@ -98,6 +98,25 @@ def test_dips_below_threshold_do_not_trigger():
     assert yp is not None and yp.drop_index == spikes[0] and yp.index == spikes[0] - 1
 
 
+def test_earlier_drop_over_threshold_is_the_nearest_miss():
+    """A noise-free rise with one 3 % dip before a 30 % drop (drop_frac 5 %): the yield point reports the dip
+    as 0.6 of the threshold; without the dip it reports 0; a dip before the rise or `after` does not count."""
+    gamma, s = rise_and_drop(peak_index=200, drop=0.3)
+    yp = find_yield(gamma, s, abs_threshold=0.0)
+    assert yp is not None and yp.earlier_drop_over_threshold == 0.0
+    dipped = s.copy()
+    dipped[120] = 0.97 * s[119]      # 3 % below the running maximum s[119]
+    yp = find_yield(gamma, dipped, abs_threshold=0.0)
+    assert yp.index == PEAK_INDEX and yp.earlier_drop_over_threshold == pytest.approx(0.6, rel=1e-9)
+    assert find_yield(gamma, dipped, abs_threshold=0.0, after=gamma[121]).earlier_drop_over_threshold == 0.0
+    assert find_yield(gamma, dipped, abs_threshold=0.0, drop_frac=0.02).index == 119     # now the dip is the drop
+    # the drop's own fall toward the threshold, over several samples, is not an earlier slip
+    gradual = s.copy()
+    gradual[201:] = s[200] * (1 - 0.012 * np.minimum(np.arange(1, N - 200), 10))
+    yp = find_yield(gamma, gradual, abs_threshold=0.0)
+    assert yp.index == PEAK_INDEX and yp.drop_index == 205 and yp.earlier_drop_over_threshold == 0.0
+
+
 def test_plateau_wander_is_no_yield():
     """A rise into a plateau that wanders by +-1.5 % (a gliding dislocation in a small box) has no drop."""
     gamma = np.linspace(0, 0.2, N)
