@@ -1,16 +1,18 @@
 """Command line of analysis.sweep (python3 -m analysis.sweep run|study|aggregate|figures|muc|table|status; the
-package docstring lists the commands). Entry points only: nothing imports this module."""
+package docstring lists the commands). Entry points only: nothing in analysis imports this module."""
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
 
+from ..classify import CLASS_BREAK, CLASS_GLIDE
 from ..files import write_json_atomic
 from ..lammps_run import ROOT
 from ..sweep_figures import make_all, plot_muc
 from .cases import case_dirs, is_finished
 from .muc import muc_for_alpha
-from .presets import PRESETS, grid_cases, preset_variables
+from .presets import DECK_RATE, PRESETS, grid_cases, preset_variables
 from .results import aggregate, markdown_table, muc_from_grid, read_results
 from .runner import SweepInterrupted
 from .second_pass import run_two_pass
@@ -26,13 +28,49 @@ def parse_set(items):
     return out
 
 
+def parse_second_pass(items, preset):
+    """--second-pass CLASS=RATE:KAPPA (or CLASS=none) items as the preset's second-pass 'classes' with those
+    changed; None when there are none."""
+    if not items:
+        return None
+    spec = PRESETS[preset].get("second_pass")
+    if spec is None:
+        raise SystemExit(f"--second-pass: preset {preset} has no second pass")
+    classes = dict(spec["classes"])
+    for it in items:
+        cls, _, val = it.partition("=")
+        if cls not in (CLASS_GLIDE, CLASS_BREAK):
+            raise SystemExit(f"--second-pass expects {CLASS_GLIDE}|{CLASS_BREAK}=RATE:KAPPA or =none, got {it!r}")
+        if val == "none":
+            classes.pop(cls, None)
+            continue
+        try:
+            rate, kappa = val.split(":")
+            rate = rate if rate == DECK_RATE else float(rate)
+            kappa = float(kappa)
+        except ValueError:
+            raise SystemExit(f"--second-pass {it!r}: RATE:KAPPA must be two numbers (RATE may be "
+                             f"'{DECK_RATE}')") from None
+        if not ((rate == DECK_RATE or (math.isfinite(rate) and rate > 0)) and 0 <= kappa < 1):
+            raise SystemExit(f"--second-pass {it!r}: needs RATE > 0 and 0 <= KAPPA < 1")
+        classes[cls] = dict(rate=rate, kappa=kappa)
+    return dict(spec, classes=classes)
+
+
 def cmd_run(args):
     overrides = parse_set(args.set)
+    second = parse_second_pass(args.second_pass, args.preset)
     cases = grid_cases(args.out, args.preset, args.alphas, args.mus, overrides,
                        dislocation="no" if args.control else "yes")
+    if second is not None:
+        cases = [dict(c, second_pass=second) if c.get("second_pass") else c for c in cases]
     Path(args.out).mkdir(parents=True, exist_ok=True)
     deck, _ = preset_variables(args.preset)
     extra = f", overridden: {' '.join(f'{k}={v}' for k, v in overrides.items())}" if overrides else ""
+    if second is not None:
+        extra += ", second pass: " + ("; ".join(
+            f"{k} at {'the deck rate' if v['rate'] == DECK_RATE else format(v['rate'], 'g') + '/s'} from "
+            f"{v['kappa']:g} gamma_f" for k, v in second["classes"].items()) or "none")
     print(f"sweep: {len(cases)} cases, preset {args.preset} ({PRESETS[args.preset]['about']}{extra}), deck "
           f"{Path(deck).relative_to(ROOT)}, {args.np} ranks in {args.partitions} partition(s), out {args.out}",
           file=sys.stderr)
@@ -194,6 +232,10 @@ def main(argv=None):
     p.add_argument("--control", action="store_true", help="the control crystal (-var dislocation no)")
     p.add_argument("--max-launches", type=int, default=None)
     p.add_argument("--no-aggregate", action="store_true")
+    p.add_argument("--second-pass", action="append", metavar="CLASS=RATE:KAPPA",
+                   help="a two-pass preset's pass 2 for that class (glide or breakage) at RATE [1/s] (or 'deck': "
+                        "the fast deck's own rate for the case) from KAPPA times pass 1's first-drop strain on, or "
+                        "CLASS=none for no pass 2 (repeatable)")
     p.add_argument("--keep-restarts", action="store_true",
                    help="keep the shear.<step>.restart files of finished cases (default: deleted, final.restart kept)")
     p.set_defaults(func=cmd_run)

@@ -29,6 +29,13 @@ CLASSIFY_WINDOW = 0.03
 STEPPED_FAST_RATE = 0.353
 STEPPED_SLOW_RATE = 0.02
 STEPPED_KAPPA = 0.7
+# a breakage case's pass 2: at 0.353/s its first drop is often not the early slip that ends the elastic rise at
+# slower rates (up to +82 % in sigma*_xy), and that slip came at 0.41-1.06 of the fast first-drop strain, so
+# pass 2 turns at 0.3 of it to the fast deck's own rate (the 'paper' preset's, 0.066-0.072/s): 5 % off that
+# rate moved two first drops by -12 % and +50 % (docs/accuracy-vs-cost.md 5.18). DECK_RATE as a pass-2 rate
+# means that rate: the fast deck's rule for the case, its 'Rate rule:' log line (inputs/in.fast.lmp).
+STEPPED_BREAKAGE_RATE = DECK_RATE = "deck"
+STEPPED_BREAKAGE_KAPPA = 0.3
 # the second pass looks for its first drop from this long [s] after the turn on: the turn sets the crystal
 # ringing, and at mu = 0.03 that ringing alone exceeded the rule's 0.2 % drop (docs/accuracy-vs-cost.md 5.12)
 STEPPED_SETTLE = 0.02
@@ -59,7 +66,7 @@ DECK_RELAX_TOL_KE = 1e-7
 STEPPED_RELAX_DAMP = 250.0
 STEPPED_RELAX_DAMP_FROM = 5000
 # pass 1's window ends once the classifier's breakage test holds (the deck's breakage_stop): the class cannot
-# change after that, and a breakage case's sigma* comes from its first drop (docs/accuracy-vs-cost.md 5.15)
+# change after that, and pass 2 needs only pass 1's first drop (docs/accuracy-vs-cost.md 5.15)
 STEPPED_BREAKAGE_STOP = CLASSIFIER_DEFAULTS["dz_threshold"]
 
 
@@ -87,7 +94,7 @@ PRESETS = {
         variables=dict(Nx=12, Ny=8, relax_steps=3000, relax_stop="converged", relax_min=1000, rate=0.5,
                        shear_ramp=0.005, strain=0.06, shear_stop="yield", post_yield=0.02, out_every=25,
                        snap_strain=0.02, restart_every=200),
-        second_pass=dict(rate=0.1, kappa=0.7, settle=0.002, classes=("glide",), post_yield=STEPPED_POST_YIELD,
+        second_pass=dict(classes={"glide": dict(rate=0.1, kappa=0.7)}, settle=0.002, post_yield=STEPPED_POST_YIELD,
                          restart_every=400),
         alphas=(0.93,), mus=(0.03, 0.1),
         about="'tiny' in two passes: 0.5/s, a glide case's first drop again at 0.1/s; seconds per case",
@@ -136,9 +143,10 @@ PRESETS = {
               f"regime (mu <= 3e-3: {SMALL_MU_RATE}/s, mu = 0.01: {CROSSOVER_RATE}/s), shear until after the first drop",
     ),
     # the 'paper' study in two passes at mu >= 0.03 (analysis.sweep.second_pass): pass 1 at STEPPED_FAST_RATE
-    # with the classifier's window and a checkpoint every 1000 steps; a glide case's first drop is then
-    # measured again at STEPPED_SLOW_RATE from a checkpoint of pass 1 (rate stepping). The relaxation is damped
-    # from STEPPED_RELAX_DAMP_FROM steps on and stops at STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
+    # with the classifier's window and a checkpoint every 1000 steps; the first drop is then measured again
+    # from a checkpoint of pass 1 (rate stepping): a glide case's at STEPPED_SLOW_RATE, a breakage case's at
+    # STEPPED_BREAKAGE_RATE. The relaxation is damped from STEPPED_RELAX_DAMP_FROM steps on and stops at
+    # STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
     # 'paper' (one pass, the deck's undamped relaxation, its bound and its sampling: tests/python/test_second_pass.py;
     # the drag moved one of ten small-mu cases by -8 %, docs/accuracy-vs-cost.md 5.17).
     "paper-stepped": dict(
@@ -151,14 +159,17 @@ PRESETS = {
                                       relax_tol_ke=DECK_RELAX_TOL_KE, relax_damp=0, relax_damp_from=0,
                                       peierls_samples=FAST_DECK_SAMPLES, breakage_stop=0))
                       for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
-        second_pass=dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA, settle=STEPPED_SETTLE, classes=("glide",),
+        second_pass=dict(classes={"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA),
+                                  "breakage": dict(rate=STEPPED_BREAKAGE_RATE, kappa=STEPPED_BREAKAGE_KAPPA)},
+                         settle=STEPPED_SETTLE,
                          post_yield=STEPPED_POST_YIELD,
                          restart_every=10000, variables=dict(peierls_samples=FAST_DECK_SAMPLES)),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
         about=f"the 'paper' preset with, at mu >= 0.03, two passes: {STEPPED_FAST_RATE}/s "
-              f"for the class, a glide case's first drop again at {STEPPED_SLOW_RATE}/s from {STEPPED_KAPPA} of "
-              "the fast first-drop strain on",
+              f"for the class, the first drop again at {STEPPED_SLOW_RATE}/s from {STEPPED_KAPPA} of the fast "
+              f"first-drop strain on (glide) or at the fast deck's own rate from {STEPPED_BREAKAGE_KAPPA} of it "
+              "(breakage)",
     ),
     # the paper's literal protocol (deck defaults); for clusters
     "paper-literal": dict(

@@ -2,9 +2,10 @@
 
 Pass 1 shears a case at the preset's fast rate with the classifier's window after the first drop: it gives
 the class and the fast first-drop strain gamma_f, and writes a checkpoint (shear.<step>.restart) every
-restart_every steps. A case whose class is in the spec's 'classes' then gets pass 2 in OUT/<name>/pass2:
-resumed from pass 1's newest checkpoint before the rate-stepping turn, the wall at the fast rate up to
-kappa*gamma_f and at the spec's slow rate from there to its own first drop (inputs/include/approach.lmp).
+restart_every steps. A case whose class is a key of the spec's 'classes' then gets pass 2 in OUT/<name>/pass2,
+with that class's slow rate (a number, or presets.DECK_RATE: the same case's rate in the one-pass 'paper'
+preset) and kappa: resumed from pass 1's newest checkpoint before the rate-stepping turn, the wall at the
+fast rate up to kappa*gamma_f and at the slow rate from there to its own first drop (inputs/include/approach.lmp).
 The slow first drop and the fast class come together in one results.csv row (results.case_row).
 """
 import json
@@ -12,7 +13,7 @@ import re
 from pathlib import Path
 
 from .cases import PASS2_DIR, is_finished, restart_readable, restart_step
-from .presets import fmt_num
+from .presets import DECK_RATE, fmt_num
 from .results import ensure_summary
 from .runner import run_cases
 from ..series import gamma_at_step, read_series
@@ -21,6 +22,7 @@ from ..series import gamma_at_step, read_series
 # classifier read the relaxation's series and snapshot
 SEED_FILES = ("shear_start.lmp", "relax.csv", "relaxed.dump")
 SHEAR_RAMP_RE = re.compile(r"^Shear ramp: (\S+) s", re.M)
+RATE_RULE_RE = re.compile(r"^Rate rule: (\S+) 1/s", re.M)
 
 
 def stepped_pass(fast_rate, gamma_fast, slow, kappa, restart_file, resume="relaxed", settle=0.0, post_yield="5e-4"):
@@ -44,6 +46,13 @@ def shear_ramp_of_case(case_dir):
     log = Path(case_dir) / "log.lammps"
     m = SHEAR_RAMP_RE.search(log.read_text(errors="replace")) if log.exists() else None
     return float(m[1]) if m else None
+
+
+def rate_rule_of_case(case_dir):
+    """The rate [1/s] the fast deck's rule gives a case (its 'Rate rule:' log line, as text), or None."""
+    log = Path(case_dir) / "log.lammps"
+    m = RATE_RULE_RE.search(log.read_text(errors="replace")) if log.exists() else None
+    return m[1] if m else None
 
 
 def checkpoint_before(case_dir, strain):
@@ -78,14 +87,21 @@ def second_pass_case(case):
     if record is None:
         summary = ensure_summary(cdir)
         y = summary["results"]["yield"]
-        if summary["sweep"]["class"] not in spec["classes"] or y is None:
+        per_class = spec["classes"].get(summary["sweep"]["class"])
+        if per_class is None or y is None:
             return None
         v = case["variables"]
-        fast, slow = float(v["rate"]), spec["rate"]
+        slow = per_class["rate"]
+        if slow == DECK_RATE:
+            slow = rate_rule_of_case(cdir)
+            if slow is None:
+                raise RuntimeError(f"{cdir}: no 'Rate rule:' line in log.lammps (a pass 2 at the deck's rate needs "
+                                   "inputs/in.fast.lmp)")
+        fast, slow = float(v["rate"]), float(slow)
         ramp = shear_ramp_of_case(cdir)
         if ramp is None:
             raise RuntimeError(f"{cdir}: no 'Shear ramp:' line in log.lammps (a second pass needs the ramped shear)")
-        stepped = stepped_pass(fast, y["gamma"], slow, spec["kappa"], cdir / "relaxed.restart", settle=spec["settle"],
+        stepped = stepped_pass(fast, y["gamma"], slow, per_class["kappa"], cdir / "relaxed.restart", settle=spec["settle"],
                                post_yield=fmt_num(spec["post_yield"]))
         approach = float(stepped["approach_strain"])
         if approach < 0.5 * (2.0 * fast + slow) * ramp:

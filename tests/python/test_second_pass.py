@@ -4,6 +4,7 @@ at the slow rate after it; the results row takes the slow first drop and the fas
 nothing; the paper-stepped preset gives a second pass to the mu >= 0.03 cases only."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -12,14 +13,16 @@ import numpy as np
 import pytest
 
 from analysis.lammps_run import ROOT
-from lmp_helpers import deck_defaults
+from lmp_helpers import deck_defaults, run_lammps
 from analysis.series import read_series, wall_mean
 from analysis.sweep.cases import PASS2_DIR, restart_step
-from analysis.sweep.presets import (DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, STEPPED_FAST_RATE, STEPPED_KAPPA,
+from analysis.sweep.presets import (DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, STEPPED_BREAKAGE_KAPPA,
+                                    STEPPED_BREAKAGE_RATE, STEPPED_FAST_RATE, STEPPED_KAPPA,
                                     STEPPED_RELAX_DAMP, STEPPED_RELAX_DAMP_FROM, STEPPED_RELAX_TOL_KE,
                                     STEPPED_SLOW_RATE, grid_cases, make_case)
 from analysis.sweep.results import read_results
-from analysis.sweep.second_pass import shear_ramp_of_case, turn_start_strain
+from analysis.sweep.cli import parse_second_pass
+from analysis.sweep.second_pass import rate_rule_of_case, second_pass_case, shear_ramp_of_case, turn_start_strain
 from analysis.yield_point import find_yield, yield_rule_of_case
 
 PRESET = "tiny-stepped"
@@ -56,7 +59,7 @@ def test_second_pass_continues_the_first_from_a_checkpoint_before_the_turn(two_p
         assert summary["sweep"]["class"] == "glide", name       # both tiny cases glide: both get pass 2
         v = json.loads((second / "case.json").read_text())["variables"]
         gamma_fast = summary["results"]["yield"]["gamma"]
-        assert float(v["approach_strain"]) == pytest.approx(spec["kappa"] * gamma_fast, rel=1e-5)
+        assert float(v["approach_strain"]) == pytest.approx(spec["classes"]["glide"]["kappa"] * gamma_fast, rel=1e-5)
         assert (v["rate"], v["approach_rate"], v["resume"]) == ("0.1", "0.5", "yes")
         ckpt = restart_step(v["restart_file"])
         a, b = read_series(first / "shear.csv"), read_series(second / "shear.csv")
@@ -142,6 +145,7 @@ def test_paper_stepped_small_mu_cases_are_those_of_paper(tmp_path):
 
 def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_path):
     assert (STEPPED_FAST_RATE, STEPPED_SLOW_RATE, STEPPED_KAPPA) == (0.353, 0.02, 0.7)
+    assert (STEPPED_BREAKAGE_RATE, STEPPED_BREAKAGE_KAPPA) == ("deck", 0.3)
     cases = grid_cases(tmp_path, "paper-stepped")
     assert len(cases) == 65
     for c in cases:
@@ -154,8 +158,94 @@ def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_
             assert float(v["relax_tol_ke"]) == STEPPED_RELAX_TOL_KE
             assert float(v["relax_damp"]) == STEPPED_RELAX_DAMP
             assert int(v["relax_damp_from"]) == STEPPED_RELAX_DAMP_FROM
-            assert c["second_pass"]["rate"] == STEPPED_SLOW_RATE and c["keep_restarts"]
+            assert c["second_pass"]["classes"] == {"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA),
+                                                   "breakage": dict(rate=STEPPED_BREAKAGE_RATE,
+                                                                    kappa=STEPPED_BREAKAGE_KAPPA)}
+            assert c["keep_restarts"]
             assert v["rate"] == "0.353" and v["restart_every"] == "1000" and v["peierls_samples"] == "5"
             assert c["second_pass"]["variables"] == {"peierls_samples": FAST_DECK_SAMPLES}
     ctrl = make_case(tmp_path, 0.93, 0.0, "paper-stepped", dislocation="no")
     assert ctrl["variables"]["rate"] == "0.353" and ctrl["second_pass"]
+
+
+def test_pass2_takes_the_rate_and_kappa_of_its_class(two_pass, tmp_path):
+    """second_pass_case picks the spec's entry for the case's pass-1 class (a copy of a finished pass 1 without
+    its pass 2), and gives no pass 2 to a class the spec leaves out."""
+    out, _ = two_pass
+    name = case_dirs()[0]
+    case = make_case(out, *PRESETS[PRESET]["alphas"][:1], PRESETS[PRESET]["mus"][0], PRESET)
+    assert case["name"] == name
+    copy = tmp_path / name
+    shutil.copytree(out / name, copy, ignore=shutil.ignore_patterns(PASS2_DIR))
+    gamma_fast = json.loads((copy / "summary.json").read_text())["results"]["yield"]["gamma"]
+    spec = PRESETS[PRESET]["second_pass"]
+    for cls_spec in (dict(rate=0.25, kappa=0.4), dict(rate=0.05, kappa=0.0)):
+        p2 = second_pass_case(dict(case, dir=str(copy), second_pass=dict(spec, classes={"glide": cls_spec})))
+        v = p2["variables"]
+        assert float(v["rate"]) == cls_spec["rate"]
+        if cls_spec["kappa"] * gamma_fast > 0:
+            assert float(v["approach_strain"]) == pytest.approx(cls_spec["kappa"] * gamma_fast, rel=1e-5)
+        else:       # no fast approach: the slow rate throughout
+            assert float(v["approach_strain"]) == 0 and v["approach_rate"] == v["rate"]
+    assert second_pass_case(dict(case, dir=str(copy), second_pass=dict(spec, classes={"breakage": spec["classes"]["glide"]}))) is None
+    # the deck's own rate needs the fast deck's 'Rate rule:' line, which the main deck (tiny-stepped) has not
+    with pytest.raises(RuntimeError, match="no 'Rate rule:' line"):
+        second_pass_case(dict(case, dir=str(copy), second_pass=dict(spec, classes={"glide": dict(rate="deck", kappa=0.5)})))
+    log = copy / "log.lammps"
+    log.write_text(log.read_text() + "Rate rule: 0.0676519 1/s (v_core 0.52 m/s); the case runs at 0.5 1/s\n")
+    assert rate_rule_of_case(copy) == "0.0676519"
+    v = second_pass_case(dict(case, dir=str(copy), second_pass=dict(spec, classes={"glide": dict(rate="deck", kappa=0.5)})))["variables"]
+    assert v["rate"] == "0.0676519"
+    # the same case read as breakage (its summary's class edited) takes the breakage entry
+    both = {"glide": dict(rate=0.25, kappa=0.4), "breakage": dict(rate=0.125, kappa=0.6)}
+    summary = json.loads((copy / "summary.json").read_text())
+    summary["sweep"]["class"] = "breakage"
+    (copy / "summary.json").write_text(json.dumps(summary))
+    v = second_pass_case(dict(case, dir=str(copy), second_pass=dict(spec, classes=both)))["variables"]
+    assert float(v["rate"]) == 0.125 and float(v["approach_strain"]) == pytest.approx(0.6 * gamma_fast, rel=1e-5)
+
+
+def test_fast_deck_logs_its_rate_rule_also_when_the_rate_is_overridden(tmp_path):
+    """in.fast.lmp's 'Rate rule:' line: v_core / (Nx sqrt(3) (Ny+1) alpha d / 2) to 6 digits, the deck's own
+    rate by default and the same number under -var rate (a bad mu makes the deck return before any run)."""
+    d = deck_defaults()
+    for alpha, override in ((0.97, {}), (0.91, {"rate": 0.353})):
+        out = tmp_path / f"a{alpha}"
+        out.mkdir()
+        proc = run_lammps(ROOT / "inputs" / "in.fast.lmp", variables=dict(alpha=alpha, mu=-1, on_error="next",
+                          outdir=str(out), **override), extra_args=("-log", str(out / "log.lammps")), check=False)
+        rule = float(d["v_core"]) / (int(d["Nx"]) * np.sqrt(3.0) * (int(d["Ny"]) + 1) * alpha * float(d["d"]) / 2.0)
+        assert rate_rule_of_case(out) == format(rule, ".6g"), proc.stdout[-2000:]
+        assert f"the case runs at {override.get('rate', format(rule, '.6g'))} 1/s" in (out / "log.lammps").read_text()
+
+
+@pytest.mark.parametrize("arg, message", [
+    ("breakage=0.07", "RATE:KAPPA must be two numbers"),
+    ("breakage=0.07:x", "RATE:KAPPA must be two numbers"),
+    ("breakage=fast:0.3", "RATE:KAPPA must be two numbers"),
+    ("breakage=0:0.3", "needs RATE > 0 and 0 <= KAPPA < 1"),
+    ("breakage=inf:0.3", "needs RATE > 0 and 0 <= KAPPA < 1"),
+    ("glide=0.02:1", "needs RATE > 0 and 0 <= KAPPA < 1"),
+    ("glide=0.02:-0.1", "needs RATE > 0 and 0 <= KAPPA < 1"),
+    ("no-yield=0.02:0.5", "expects glide|breakage=RATE:KAPPA or =none"),
+])
+def test_second_pass_option_refuses_bad_values(tmp_path, arg, message):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.run([sys.executable, "-m", "analysis.sweep", "run", "--preset", "paper-stepped", "--out",
+                           str(tmp_path / "s"), "--second-pass", arg], cwd=str(ROOT), env=env, capture_output=True,
+                          text=True, timeout=60)
+    assert proc.returncode != 0 and message in proc.stderr, proc.stderr
+    assert not (tmp_path / "s").exists()
+
+
+def test_second_pass_option_changes_only_the_named_class():
+    spec = PRESETS["paper-stepped"]["second_pass"]
+    got = parse_second_pass(["breakage=0.07:0.3"], "paper-stepped")
+    assert got["classes"]["breakage"] == dict(rate=0.07, kappa=0.3)
+    assert got["classes"]["glide"] == spec["classes"]["glide"]
+    assert {k: v for k, v in got.items() if k != "classes"} == {k: v for k, v in spec.items() if k != "classes"}
+    assert "glide" not in parse_second_pass(["glide=none"], "paper-stepped")["classes"]
+    assert parse_second_pass(["breakage=deck:0.3"], "paper-stepped")["classes"]["breakage"] == dict(rate="deck", kappa=0.3)
+    assert parse_second_pass(None, "paper-stepped") is None
+    with pytest.raises(SystemExit, match="has no second pass"):
+        parse_second_pass(["glide=0.02:0.7"], "paper")
