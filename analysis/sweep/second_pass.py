@@ -41,18 +41,22 @@ def turn_start_strain(approach_strain, approach_rate, rate, shear_ramp):
     return approach_strain - 0.5 * (approach_rate + rate) * shear_ramp
 
 
+def _first_log_value(case_dir, pattern):
+    """The first group of pattern's first match in a case's log.lammps (its own run's line comes first), or None."""
+    log = Path(case_dir) / "log.lammps"
+    m = pattern.search(log.read_text(errors="replace")) if log.exists() else None
+    return m[1] if m else None
+
+
 def shear_ramp_of_case(case_dir):
     """The shear_ramp [s] a case ran with (its 'Shear ramp:' log line), or None."""
-    log = Path(case_dir) / "log.lammps"
-    m = SHEAR_RAMP_RE.search(log.read_text(errors="replace")) if log.exists() else None
-    return float(m[1]) if m else None
+    ramp = _first_log_value(case_dir, SHEAR_RAMP_RE)
+    return float(ramp) if ramp is not None else None
 
 
 def rate_rule_of_case(case_dir):
     """The rate [1/s] the fast deck's rule gives a case (its 'Rate rule:' log line, as text), or None."""
-    log = Path(case_dir) / "log.lammps"
-    m = RATE_RULE_RE.search(log.read_text(errors="replace")) if log.exists() else None
-    return m[1] if m else None
+    return _first_log_value(case_dir, RATE_RULE_RE)
 
 
 def checkpoint_before(case_dir, strain):
