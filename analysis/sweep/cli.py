@@ -15,7 +15,7 @@ from .muc import muc_for_alpha
 from .presets import DECK_RATE, PRESETS, grid_cases, preset_variables
 from .results import aggregate, markdown_table, muc_from_grid, read_results
 from .runner import SweepInterrupted
-from .second_pass import run_two_pass
+from .second_pass import SecondPassError, run_two_pass
 
 
 def parse_set(items):
@@ -82,6 +82,9 @@ def cmd_run(args):
     except SweepInterrupted as exc:
         print(f"sweep: interrupted ({exc}); rerun the same command to resume", file=sys.stderr)
         return 143
+    except SecondPassError as exc:
+        print(f"sweep: ERROR: {exc}", file=sys.stderr)
+        return 1
     elapsed = time.time() - t0
     second = f", {len(res['second'])} second pass(es)" if "second" in res else ""
     print(f"sweep: {len(res['finished'])}/{len(cases)} cases finished{second}, {len(res['failed'])} failed, "

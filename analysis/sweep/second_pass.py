@@ -21,6 +21,10 @@ from ..series import gamma_at_step, read_series
 # files of pass 1 a pass-2 directory starts with: the deck's resume reads shear_start.lmp; the summary and the
 # classifier read the relaxation's series and snapshot
 SEED_FILES = ("shear_start.lmp", "relax.csv", "relaxed.dump")
+class SecondPassError(RuntimeError):
+    """A finished pass 1 that a pass 2 cannot start from (the message says why and what to do)."""
+
+
 SHEAR_RAMP_RE = re.compile(r"^Shear ramp: (\S+) s", re.M)
 RATE_RULE_RE = re.compile(r"^Rate rule: (\S+) 1/s", re.M)
 
@@ -99,12 +103,14 @@ def second_pass_case(case):
         if slow == DECK_RATE:
             slow = rate_rule_of_case(cdir)
             if slow is None:
-                raise RuntimeError(f"{cdir}: no 'Rate rule:' line in log.lammps (a pass 2 at the deck's rate needs "
-                                   "inputs/in.fast.lmp)")
+                raise SecondPassError(f"{cdir}: no 'Rate rule:' line in log.lammps (a pass 2 at the deck's rate needs "
+                                      "a pass 1 run by inputs/in.fast.lmp since 2026-12-21): delete that case "
+                                      "directory to run it again, or give its pass 2 a number, --second-pass "
+                                      f"{summary['sweep']['class']}=RATE:KAPPA")
         fast, slow = float(v["rate"]), float(slow)
         ramp = shear_ramp_of_case(cdir)
         if ramp is None:
-            raise RuntimeError(f"{cdir}: no 'Shear ramp:' line in log.lammps (a second pass needs the ramped shear)")
+            raise SecondPassError(f"{cdir}: no 'Shear ramp:' line in log.lammps (a second pass needs the ramped shear)")
         stepped = stepped_pass(fast, y["gamma"], slow, per_class["kappa"], cdir / "relaxed.restart", settle=spec["settle"],
                                post_yield=fmt_num(spec["post_yield"]))
         approach = float(stepped["approach_strain"])
