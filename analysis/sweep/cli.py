@@ -70,7 +70,8 @@ def cmd_run(args):
     if second is not None:
         extra += ", second pass: " + ("; ".join(
             f"{k} at {'the deck rate' if v['rate'] == DECK_RATE else format(v['rate'], 'g') + '/s'} from "
-            f"{v['kappa']:g} gamma_f" for k, v in second["classes"].items()) or "none")
+            f"{v['kappa']:g}{'-' + format(v['kappa_max'], 'g') if 'kappa_max' in v else ''} gamma_f"
+            for k, v in second["classes"].items()) or "none")
     print(f"sweep: {len(cases)} cases, preset {args.preset} ({PRESETS[args.preset]['about']}{extra}), deck "
           f"{Path(deck).relative_to(ROOT)}, {args.np} ranks in {args.partitions} partition(s), out {args.out}",
           file=sys.stderr)

@@ -36,6 +36,13 @@ STEPPED_KAPPA = 0.7
 # means that rate: the fast deck's rule for the case, its 'Rate rule:' log line (inputs/in.fast.lmp).
 STEPPED_BREAKAGE_RATE = DECK_RATE = "deck"
 STEPPED_BREAKAGE_KAPPA = 0.3
+# ... or later where pass 1 shows no early slip: an early slip bends pass 1's sigma_xy from about its strain on
+# (analysis.elastic_departure). On the 20 grid cases where pass 1 bent, the slow first drop came at 1.01-3.5x
+# the fraction where the bend began; on the 5 where it did not, at 0.91-1.00 of gamma_f. So pass 2 turns at
+# 0.8 of that fraction, at least at 0.3, and at 0.8 where pass 1 does not bend: 56 % fewer steps at the
+# slow rate on the grid (docs/accuracy-vs-cost.md 5.19)
+STEPPED_BREAKAGE_KAPPA_MAX = 0.8
+STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE = 0.8
 # the second pass looks for its first drop from this long [s] after the turn on: the turn sets the crystal
 # ringing, and at mu = 0.03 that ringing alone exceeded the rule's 0.2 % drop (docs/accuracy-vs-cost.md 5.12)
 STEPPED_SETTLE = 0.02
@@ -160,7 +167,9 @@ PRESETS = {
                                       peierls_samples=FAST_DECK_SAMPLES, breakage_stop=0))
                       for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
         second_pass=dict(classes={"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA),
-                                  "breakage": dict(rate=STEPPED_BREAKAGE_RATE, kappa=STEPPED_BREAKAGE_KAPPA)},
+                                  "breakage": dict(rate=STEPPED_BREAKAGE_RATE, kappa=STEPPED_BREAKAGE_KAPPA,
+                                                   kappa_max=STEPPED_BREAKAGE_KAPPA_MAX,
+                                                   kappa_per_departure=STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE)},
                          settle=STEPPED_SETTLE,
                          post_yield=STEPPED_POST_YIELD,
                          restart_every=10000, variables=dict(peierls_samples=FAST_DECK_SAMPLES)),
@@ -168,8 +177,8 @@ PRESETS = {
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
         about=f"the 'paper' preset with, at mu >= 0.03, two passes: {STEPPED_FAST_RATE}/s "
               f"for the class, the first drop again at {STEPPED_SLOW_RATE}/s from {STEPPED_KAPPA} of the fast "
-              f"first-drop strain on (glide) or at the fast deck's own rate from {STEPPED_BREAKAGE_KAPPA} of it "
-              "(breakage)",
+              f"first-drop strain on (glide) or at the fast deck's own rate from {STEPPED_BREAKAGE_KAPPA}-"
+              f"{STEPPED_BREAKAGE_KAPPA_MAX} of it, before pass 1's sigma_xy bends (breakage)",
     ),
     # the paper's literal protocol (deck defaults); for clusters
     "paper-literal": dict(

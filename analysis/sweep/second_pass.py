@@ -4,7 +4,7 @@ Pass 1 shears a case at the preset's fast rate with the classifier's window afte
 the class and the fast first-drop strain gamma_f, and writes a checkpoint (shear.<step>.restart) every
 restart_every steps. A case whose class is a key of the spec's 'classes' then gets pass 2 in OUT/<name>/pass2,
 with that class's slow rate (a number, or presets.DECK_RATE: the same case's rate in the one-pass 'paper'
-preset) and kappa: resumed from pass 1's newest checkpoint before the rate-stepping turn, the wall at the
+preset) and kappa (a number, or one set by where pass 1's sigma_xy left its elastic line, kappa_of_case): resumed from pass 1's newest checkpoint before the rate-stepping turn, the wall at the
 fast rate up to kappa*gamma_f and at the slow rate from there to its own first drop (inputs/include/approach.lmp).
 The slow first drop and the fast class come together in one results.csv row (results.case_row).
 """
@@ -16,7 +16,8 @@ from .cases import PASS2_DIR, is_finished, restart_readable, restart_step
 from .presets import DECK_RATE, fmt_num
 from .results import ensure_summary
 from .runner import run_cases
-from ..series import gamma_at_step, read_series
+from ..elastic_departure import departure_fraction
+from ..series import gamma_at_step, read_series, wall_mean
 
 # files of pass 1 a pass-2 directory starts with: the deck's resume reads shear_start.lmp; the summary and the
 # classifier read the relaxation's series and snapshot
@@ -61,6 +62,20 @@ def shear_ramp_of_case(case_dir):
 def rate_rule_of_case(case_dir):
     """The rate [1/s] the fast deck's rule gives a case (its 'Rate rule:' log line, as text), or None."""
     return _first_log_value(case_dir, RATE_RULE_RE)
+
+
+def kappa_of_case(case_dir, per_class, gamma_fast):
+    """The turn's kappa for a class entry of the spec: its 'kappa'; with a 'kappa_max', kappa_per_departure
+    times the strain fraction at which pass 1's sigma_xy left its elastic line (analysis.elastic_departure),
+    clipped to [kappa, kappa_max], and kappa_max where it did not leave it before the first drop."""
+    if "kappa_max" not in per_class:
+        return per_class["kappa"]
+    series = read_series(Path(case_dir) / "shear.csv")
+    sxy, _ = wall_mean(series)
+    f = departure_fraction(series["gamma"], sxy, gamma_fast)
+    if f is None:
+        return per_class["kappa_max"]
+    return min(per_class["kappa_max"], max(per_class["kappa"], per_class["kappa_per_departure"] * f))
 
 
 def checkpoint_before(case_dir, strain):
@@ -111,7 +126,8 @@ def second_pass_case(case):
         ramp = shear_ramp_of_case(cdir)
         if ramp is None:
             raise SecondPassError(f"{cdir}: no 'Shear ramp:' line in log.lammps (a second pass needs the ramped shear)")
-        stepped = stepped_pass(fast, y["gamma"], slow, per_class["kappa"], cdir / "relaxed.restart", settle=spec["settle"],
+        kappa = kappa_of_case(cdir, per_class, y["gamma"])
+        stepped = stepped_pass(fast, y["gamma"], slow, kappa, cdir / "relaxed.restart", settle=spec["settle"],
                                post_yield=fmt_num(spec["post_yield"]))
         approach = float(stepped["approach_strain"])
         if approach < 0.5 * (2.0 * fast + slow) * ramp:

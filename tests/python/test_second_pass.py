@@ -17,6 +17,7 @@ from lmp_helpers import deck_defaults, run_lammps
 from analysis.series import read_series, wall_mean
 from analysis.sweep.cases import PASS2_DIR, restart_step
 from analysis.sweep.presets import (DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, STEPPED_BREAKAGE_KAPPA,
+                                    STEPPED_BREAKAGE_KAPPA_MAX, STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE,
                                     STEPPED_BREAKAGE_RATE, STEPPED_FAST_RATE, STEPPED_KAPPA,
                                     STEPPED_RELAX_DAMP, STEPPED_RELAX_DAMP_FROM, STEPPED_RELAX_TOL_KE,
                                     STEPPED_SLOW_RATE, grid_cases, make_case)
@@ -146,6 +147,7 @@ def test_paper_stepped_small_mu_cases_are_those_of_paper(tmp_path):
 def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_path):
     assert (STEPPED_FAST_RATE, STEPPED_SLOW_RATE, STEPPED_KAPPA) == (0.353, 0.02, 0.7)
     assert (STEPPED_BREAKAGE_RATE, STEPPED_BREAKAGE_KAPPA) == ("deck", 0.3)
+    assert (STEPPED_BREAKAGE_KAPPA_MAX, STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE) == (0.8, 0.8)
     cases = grid_cases(tmp_path, "paper-stepped")
     assert len(cases) == 65
     for c in cases:
@@ -160,7 +162,9 @@ def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_
             assert int(v["relax_damp_from"]) == STEPPED_RELAX_DAMP_FROM
             assert c["second_pass"]["classes"] == {"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA),
                                                    "breakage": dict(rate=STEPPED_BREAKAGE_RATE,
-                                                                    kappa=STEPPED_BREAKAGE_KAPPA)}
+                                                                    kappa=STEPPED_BREAKAGE_KAPPA,
+                                                                    kappa_max=STEPPED_BREAKAGE_KAPPA_MAX,
+                                                                    kappa_per_departure=STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE)}
             assert c["keep_restarts"]
             assert v["rate"] == "0.353" and v["restart_every"] == "1000" and v["peierls_samples"] == "5"
             assert c["second_pass"]["variables"] == {"peierls_samples": FAST_DECK_SAMPLES}
