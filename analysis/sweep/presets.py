@@ -20,6 +20,11 @@ DEFAULT_MUS = (0.0, 1e-4, 1e-3, 3e-3, 0.01, 0.03, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5
 # mu = 0.01 (within 0.2 % of 1e-3 at every alpha)
 SMALL_MU_RATE = 1e-3
 CROSSOVER_RATE = 3e-3
+# the 'paper' preset's strain caps there: 3.3x the latest first drop at mu <= 3e-3 (0.0018), and at mu = 0.01
+# (0.0055); (mu_max, rate, cap) per regime
+SMALL_MU_REGIMES = ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))
+# post_yield there: 4 Peierls periods (1.26e-4 each at the paper's size)
+SMALL_MU_POST_YIELD = 5e-4
 # strain sheared after the first drop at mu >= 0.03, for the glide/breakage classifier: 0.03 gives the class
 # of 0.05 on all 75 finished paper-size cases, 0.02 changes two near mu_c (analysis.window_study, docs/accuracy-vs-cost.md)
 CLASSIFY_WINDOW = 0.03
@@ -63,6 +68,12 @@ STEPPED_POST_YIELD = 5e-5
 STEPPED_RELAX_TOL_KE = 1e-6
 # its small-mu regimes keep the deck's own bound (inputs/in.dislocation.lmp), not validated at 1e-6 there
 DECK_RELAX_TOL_KE = 1e-7
+# ... and stop STEPPED_POST_YIELD after the first drop (nothing reads the rows after it: the class there is
+# glide with a margin of 10x on the classifier's thresholds), and at strain 0.003 where none comes at
+# mu <= 3e-3 (1.7x the latest first drop there, 0.0018; 24 Peierls periods): the same sigma*, gamma* and class
+# as 'paper' by construction, the series a prefix of its (docs/accuracy-vs-cost.md 5.20)
+STEPPED_NO_YIELD_CAP = 0.003
+STEPPED_SMALL_MU_REGIMES = ((3e-3, SMALL_MU_RATE, STEPPED_NO_YIELD_CAP),) + SMALL_MU_REGIMES[1:]
 # a drag on the bulk (relax_damp, 1/s) from relax_damp_from steps into the relaxation on: the core has formed
 # by then (within 1000 steps at alpha 0.93, mu 0.1) and what is left is the walls' breathing mode, which the
 # drag removes; the rule then ends the relaxation at the deck's relax_min (10000) instead of 12 000-69 000
@@ -141,8 +152,9 @@ PRESETS = {
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, post_yield=CLASSIFY_WINDOW,
                        snap_strain=0.01, restart_every=20000),
-        regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000))
-                      for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
+        regimes=tuple((mu_max, dict(rate=rate, post_yield=SMALL_MU_POST_YIELD, strain=cap, snap_strain=1,
+                                    restart_every=100000))
+                      for mu_max, rate, cap in SMALL_MU_REGIMES),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         # `analysis.sweep study`: control crystals (no dislocation) and mu_c bisected to +-0.01 (issue #11)
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
@@ -155,17 +167,18 @@ PRESETS = {
     # STEPPED_BREAKAGE_RATE. The relaxation is damped from STEPPED_RELAX_DAMP_FROM steps on and stops at
     # STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
     # 'paper' (one pass, the deck's undamped relaxation, its bound and its sampling: tests/python/test_second_pass.py;
-    # the drag moved one of ten small-mu cases by -8 %, docs/accuracy-vs-cost.md 5.17).
+    # the drag moved one of ten small-mu cases by -8 %, docs/accuracy-vs-cost.md 5.17), but for where the shear
+    # stops (STEPPED_POST_YIELD after the first drop, STEPPED_NO_YIELD_CAP without one).
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=STEPPED_RELAX_TOL_KE,
                        rate=STEPPED_FAST_RATE, peierls_samples=STEPPED_FAST_SAMPLES, post_yield=CLASSIFY_WINDOW,
                        breakage_stop=STEPPED_BREAKAGE_STOP, snap_strain=0.01, restart_every=1000,
                        relax_damp=STEPPED_RELAX_DAMP, relax_damp_from=STEPPED_RELAX_DAMP_FROM),
-        regimes=tuple((mu_max, dict(rate=rate, post_yield=5e-4, strain=cap, snap_strain=1, restart_every=100000,
-                                      relax_tol_ke=DECK_RELAX_TOL_KE, relax_damp=0, relax_damp_from=0,
-                                      peierls_samples=FAST_DECK_SAMPLES, breakage_stop=0))
-                      for mu_max, rate, cap in ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))),
+        regimes=tuple((mu_max, dict(rate=rate, post_yield=STEPPED_POST_YIELD, strain=cap, snap_strain=1,
+                                    restart_every=100000, relax_tol_ke=DECK_RELAX_TOL_KE, relax_damp=0,
+                                    relax_damp_from=0, peierls_samples=FAST_DECK_SAMPLES, breakage_stop=0))
+                      for mu_max, rate, cap in STEPPED_SMALL_MU_REGIMES),
         second_pass=dict(classes={"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA),
                                   "breakage": dict(rate=STEPPED_BREAKAGE_RATE, kappa=STEPPED_BREAKAGE_KAPPA,
                                                    kappa_max=STEPPED_BREAKAGE_KAPPA_MAX,
