@@ -2,6 +2,7 @@
 """Benchmark: stock pair granular vs the plugin's pair granular/hmt on the paper-size crystal.
 
     /usr/bin/python3 benchmarks/pair_hmt.py [--steps 2000] [--pre-steps 5000] [--repeats 3] [--nprocs 1 2]
+        [--kernels auto avx512 avx2 generic]
 
 The paper's system (Nx = 150, Ny = 60: 9030 particles, alpha = 0.93, mu = 0.1) is built and pre-relaxed by
 the main deck (inputs/in.dislocation.lmp, `--pre-steps` relaxation steps) so that the contact network and
@@ -12,7 +13,8 @@ for `--steps` steps. Reported from LAMMPS' own timing breakdown: the Pair sectio
 and the loop time, as atom-steps/s = atoms * steps / time ("Pair: atom-steps/s" uses the Pair time). The
 best (smallest Pair time) of `--repeats` interleaved runs is kept, and the Pair CPU time (wall time times
 the %CPU of `timer full`) is shown too: on a shared machine the wall times include waiting for a core.
-Results also go to OUTDIR/results.json (default runs/bench_pair_hmt).
+`--kernels` times granular/hmt with each of those contact kernels (`pair_style granular/hmt kernel K`; default
+auto only). Results also go to OUTDIR/results.json (default runs/bench_pair_hmt).
 Runs as root add --allow-run-as-root to mpirun.
 """
 import argparse
@@ -27,11 +29,15 @@ from analysis.lammps_log import runs  # noqa: E402
 from analysis.lammps_run import ROOT, run_case, run_script  # noqa: E402
 
 MATERIAL = dict(E=1.0e6, e=0.6, nu=0.45, mu=0.1)
-PAIR_LINES = {
-    "granular": "pair_style granular\n"
-                "pair_coeff * * hertz/material ${E} ${e} ${nu} tangential mindlin NULL 1.0 ${mu} damping tsuji",
-    "granular/hmt": "pair_style granular/hmt\npair_coeff * * ${E} ${e} ${nu} ${mu}",
-}
+STOCK_LINES = ("pair_style granular\n"
+               "pair_coeff * * hertz/material ${E} ${e} ${nu} tangential mindlin NULL 1.0 ${mu} damping tsuji")
+
+
+def pair_lines(style):
+    """The pair_style and pair_coeff lines of a configuration: 'granular' or 'granular/hmt[ kernel K]'."""
+    if style == "granular":
+        return STOCK_LINES
+    return f"pair_style {style}\npair_coeff * * ${{E}} ${{e}} ${{nu}} ${{mu}}"
 # continuation of inputs/include/relax.lmp from the restart
 SCRIPT = """plugin load ${plugin}
 read_restart ${restart}
@@ -68,8 +74,10 @@ def main():
     ap.add_argument("--nprocs", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--Nx", type=int, default=150)
     ap.add_argument("--Ny", type=int, default=60)
+    ap.add_argument("--kernels", nargs="+", default=["auto"], choices=("auto", "avx512", "avx2", "generic"))
     ap.add_argument("--outdir", default=str(ROOT / "runs" / "bench_pair_hmt"))
     args = ap.parse_args()
+    styles = ["granular"] + ["granular/hmt" + ("" if k == "auto" else f" kernel {k}") for k in args.kernels]
 
     out = Path(args.outdir).resolve()
     pre = out / "pre"
@@ -83,12 +91,12 @@ def main():
     best = {}
     for rep in range(args.repeats):    # interleaved, so both styles sample the same machine load
         for nprocs in args.nprocs:
-            for pair in ("granular", "granular/hmt"):
-                wd = out / f"{pair.replace('/', '_')}_np{nprocs}_r{rep}"
-                run_script(SCRIPT % PAIR_LINES[pair], wd, nprocs=nprocs,
+            for pair in styles:
+                wd = out / f"{pair.replace('/', '_').replace(' ', '_')}_np{nprocs}_r{rep}"
+                run_script(SCRIPT % pair_lines(pair), wd, nprocs=nprocs,
                            variables=dict(restart=restart, steps=args.steps, **MATERIAL))
                 t = parse_timing((wd / "log.lammps").read_text())
-                print(f"[bench] run {rep} np={nprocs} {pair:13s} Pair {t['pair_avg_s']:.3f} s wall "
+                print(f"[bench] run {rep} np={nprocs} {pair:26s} Pair {t['pair_avg_s']:.3f} s wall "
                       f"({t['pair_cpu_percent']:.0f} % CPU), loop {t['loop_s']:.3f} s")
                 key = (nprocs, pair)
                 if key not in best or t["pair_avg_s"] < best[key]["pair_avg_s"]:
@@ -105,11 +113,11 @@ def main():
     print(f"\n{args.steps} relaxation steps, {results[0]['atoms']} atoms, best (smallest Pair time) of "
           f"{args.repeats}; load average {load_before[0]:.1f} before, {load_after[0]:.1f} after "
           f"({os.cpu_count()} CPUs)")
-    print(f"{'ranks':>5} {'pair style':>13} {'Pair [s]':>9} {'Pair CPU [s]':>12} {'Loop [s]':>9} "
+    print(f"{'ranks':>5} {'pair style':>26} {'Pair [s]':>9} {'Pair CPU [s]':>12} {'Loop [s]':>9} "
           f"{'atom-steps/s':>13} {'Pair: atom-steps/s':>19} {'Pair speedup':>12} {'(CPU)':>6}")
     for r in results:
         base = best[(r["nprocs"], "granular")]
-        print(f"{r['nprocs']:>5} {r['pair']:>13} {r['pair_avg_s']:>9.3f} {r['pair_cpu_s']:>12.3f} "
+        print(f"{r['nprocs']:>5} {r['pair']:>26} {r['pair_avg_s']:>9.3f} {r['pair_cpu_s']:>12.3f} "
               f"{r['loop_s']:>9.3f} {r['loop_atom_steps_per_s']:>13.3e} {r['pair_atom_steps_per_s']:>19.3e} "
               f"{base['pair_avg_s'] / r['pair_avg_s']:>11.2f}x {base['pair_cpu_s'] / r['pair_cpu_s']:>5.2f}x")
     meta = dict(date=time.strftime("%Y-%m-%d %H:%M:%S"), steps=args.steps, pre_steps=args.pre_steps,

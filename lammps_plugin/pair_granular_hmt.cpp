@@ -154,7 +154,11 @@ struct ModifyRestartInfo : public Modify {
   static int *Modify::*used() { return &ModifyRestartInfo::used_restart_peratom; }
 };
 
-// the kernel the "kernel" keyword asks for: 1 AVX2, 0 generic; auto: AVX2 where the CPU has it
+// the contact kernels (pair_style keyword kernel), each the same correctly rounded operations
+enum { KERNEL_GENERIC = 0, KERNEL_AVX2 = 1, KERNEL_AVX512 = 2 };
+const char *const KERNEL_NAMES[] = {"generic", "AVX2", "AVX-512"};
+
+// the kernel the "kernel" keyword asks for; auto: the widest this CPU has
 int choose_kernel(const std::string &want, Error *error);
 
 }    // namespace
@@ -162,7 +166,7 @@ int choose_kernel(const std::string &want, Error *error);
 constexpr int PairGranularHMT::SIZE_HISTORY;
 
 /* ----------------------------------------------------------------------
-   pair_style granular/hmt [kernel auto|avx2|generic]: the kernel to use
+   pair_style granular/hmt [kernel auto|avx512|avx2|generic]: the kernel to use
 ------------------------------------------------------------------------- */
 
 namespace {
@@ -172,9 +176,9 @@ int parse_style_args(int narg, char **arg, Error *error)
   for (int iarg = 0; iarg < narg; iarg += 2) {
     if (strcmp(arg[iarg], "kernel") != 0)
       error->all(FLERR, "Illegal pair_style granular/hmt argument '{}': the only keyword is "
-                 "'kernel auto|avx2|generic'", arg[iarg]);
+                 "'kernel auto|avx512|avx2|generic'", arg[iarg]);
     if (iarg + 1 >= narg)
-      error->all(FLERR, "Illegal pair_style granular/hmt kernel: missing value (auto, avx2 or generic)");
+      error->all(FLERR, "Illegal pair_style granular/hmt kernel: missing value (auto, avx512, avx2 or generic)");
     kernel = arg[iarg + 1];
   }
   return choose_kernel(kernel, error);
@@ -252,9 +256,9 @@ void PairGranularHMT::check_scene()
       error->all(FLERR, "Pair granular/hmt does not support fix {}: use stock pair granular", ifix->style);
   }
 
-  if (comm->me == 0 && kernel_avx2 != kernel_logged)
-    utils::logmesg(lmp, "Pair granular/hmt: {} contact kernel\n", kernel_avx2 ? "AVX2" : "generic");
-  kernel_logged = kernel_avx2;
+  if (comm->me == 0 && kernel_isa != kernel_logged)
+    utils::logmesg(lmp, "Pair granular/hmt: {} contact kernel\n", KERNEL_NAMES[kernel_isa]);
+  kernel_logged = kernel_isa;
 }
 
 /* ----------------------------------------------------------------------
@@ -499,8 +503,9 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
 }
 
 // the kernel compiled for the baseline ISA (SSE2: two contacts per vector) and, on x86-64 with
-// GCC or Clang, also for AVX2 (four per vector), chosen at run time. AVX2 here does not bring FMA
-// (and -ffp-contract=off forbids contraction anyway): the same correctly rounded operations.
+// GCC or Clang, also for AVX2 (four per vector) and AVX-512 (eight), chosen at run time. Neither
+// target brings FMA into this code (-ffp-contract=off forbids contraction): the same correctly
+// rounded operations, so the same bits.
 template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
 void contact_kernel_generic(ContactBatch &b, const ContactLaw &law, const int n)
 {
@@ -515,32 +520,50 @@ __attribute__((target("avx2"))) void contact_kernel_avx2(ContactBatch &b, const 
   contact_kernel_body<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
 }
 
+template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
+__attribute__((target("avx512f,prefer-vector-width=512"))) void contact_kernel_avx512(ContactBatch &b,
+                                                                                    const ContactLaw &law,
+                                                                                    const int n)
+{
+  contact_kernel_body<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
+}
+
 #endif
 
 int choose_kernel(const std::string &want, Error *error)
 {
-  if (want != "auto" && want != "avx2" && want != "generic")
-    error->all(FLERR, "Illegal pair_style granular/hmt kernel value '{}': must be auto, avx2 or generic", want);
+  if (want != "auto" && want != "avx512" && want != "avx2" && want != "generic")
+    error->all(FLERR, "Illegal pair_style granular/hmt kernel value '{}': must be auto, avx512, avx2 or generic",
+               want);
+  if (want == "generic") return KERNEL_GENERIC;
 #ifdef HMT_KERNEL_AVX2
-  const bool has = __builtin_cpu_supports("avx2");
-  if (want == "avx2" && !has) error->all(FLERR, "Pair granular/hmt: kernel avx2, but this CPU has no AVX2");
-  return has && want != "generic";
+  const bool has512 = __builtin_cpu_supports("avx512f"), has2 = __builtin_cpu_supports("avx2");
+  if (want == "avx512" && !has512)
+    error->all(FLERR, "Pair granular/hmt: kernel avx512, but this CPU has no AVX-512 (avx512f)");
+  if (want == "avx2" && !has2) error->all(FLERR, "Pair granular/hmt: kernel avx2, but this CPU has no AVX2");
+  if (want == "avx2") return KERNEL_AVX2;
+  return has512 ? KERNEL_AVX512 : has2 ? KERNEL_AVX2 : KERNEL_GENERIC;
 #else
-  if (want == "avx2") error->all(FLERR, "Pair granular/hmt: kernel avx2, but the plugin has no AVX2 kernel");
-  return 0;
+  if (want != "auto")
+    error->all(FLERR, "Pair granular/hmt: kernel {}, but the plugin has no {} kernel", want, want);
+  return KERNEL_GENERIC;
 #endif
 }
 
 template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
-void contact_kernel(ContactBatch &b, const ContactLaw &law, const int n, const bool avx2)
+void contact_kernel(ContactBatch &b, const ContactLaw &law, const int n, const int isa)
 {
 #ifdef HMT_KERNEL_AVX2
-  if (avx2) {
+  if (isa == KERNEL_AVX512) {
+    contact_kernel_avx512<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
+    return;
+  }
+  if (isa == KERNEL_AVX2) {
     contact_kernel_avx2<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
     return;
   }
 #endif
-  (void) avx2;
+  (void) isa;
   contact_kernel_generic<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
 }
 
@@ -580,7 +603,7 @@ void PairGranularHMT::eval()
   double **const firsthistory = fix_history->firstvalue;
 
   ContactBatch b;    // on the stack, uninitialised
-  const bool avx2 = kernel_avx2;
+  const int isa = kernel_isa;
   int n = 0;
   int ii = 0, jj = 0;
 
@@ -640,7 +663,7 @@ void PairGranularHMT::eval()
     }
     if (n == 0) break;
 
-    contact_kernel<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n, avx2);
+    contact_kernel<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n, isa);
 
     // scatter in list order; the contacts of one i are consecutive and no
     // other contact of the batch touches f[i] meanwhile (j != i), so its sums
@@ -731,7 +754,7 @@ void PairGranularHMT::eval()
 
 PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
     PairGranular(lmp), kn(0.0), kt(0.0), damp_coeff(0.0), friction(0.0),
-    kernel_avx2(choose_kernel("auto", error)), kernel_logged(-1)
+    kernel_isa(choose_kernel("auto", error)), kernel_logged(-1)
 {
   // stock sets its global cutoff only in settings(), which read_restart does not call (its cutoff after a
   // restart is then undefined, 0 in practice: no neighbors): "none", the radii decide, as after settings()
@@ -740,7 +763,7 @@ PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
 
 void PairGranularHMT::settings(int narg, char **arg)
 {
-  kernel_avx2 = parse_style_args(narg, arg, error);
+  kernel_isa = parse_style_args(narg, arg, error);
   PairGranular::settings(0, nullptr);    // no global cutoff: from the radii, as stock's default
 }
 
@@ -798,7 +821,7 @@ const char *const DUMMY_ID = "NEIGH_HISTORY_GRANULAR_DUMMY";
 }    // namespace
 
 PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
-    Pair(lmp), kn(0.0), kt(0.0), damp_coeff(0.0), friction(0.0), kernel_avx2(choose_kernel("auto", error)),
+    Pair(lmp), kn(0.0), kt(0.0), damp_coeff(0.0), friction(0.0), kernel_isa(choose_kernel("auto", error)),
     kernel_logged(-1), youngs(0.0), restitution(0.0), poisson(0.0), maxrad(nullptr), fix_history(nullptr)
 {
   single_enable = 0;
@@ -837,7 +860,7 @@ void PairGranularHMT::allocate()
 
 void PairGranularHMT::settings(int narg, char **arg)
 {
-  kernel_avx2 = parse_style_args(narg, arg, error);
+  kernel_isa = parse_style_args(narg, arg, error);
 }
 
 void PairGranularHMT::coeff(int narg, char **arg)

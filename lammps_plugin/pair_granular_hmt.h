@@ -62,7 +62,7 @@ class PairGranularHMT : public PairGranularHMTBase {
   double kt;          // 8 G*, G* = E / (4 (2 - nu)(1 + nu)): k_t = kt sqrt(R* xi)
   double damp_coeff;  // Tsuji's alpha(e): eta_n = alpha sqrt(m* kn sqrt(R* xi))
   double friction;    // mu
-  int kernel_avx2;    // contact kernel: 1 the AVX2 one, 0 the generic one (pair_style keyword kernel)
+  int kernel_isa;     // contact kernel: KERNEL_GENERIC, KERNEL_AVX2 or KERNEL_AVX512 (pair_style keyword kernel)
   int kernel_logged;  // the kernel last reported in the log, -1 none yet
 
   void check_scene();

@@ -157,24 +157,38 @@ VARIANTS = {
                          "set group grown diameter 1.003e-3\nset group grown mass 5.3e-7"),
     # newton off: pairs across the sub-domain boundary computed on both ranks
     "newton_off": dict(nprocs=2, newton="newton off on", before=""),
-    # the generic (SSE2 / non-x86) contact kernel instead of the AVX2 one
+    # the generic (SSE2 / non-x86) contact kernel instead of the widest one
     "generic_kernel": dict(nprocs=1, newton="", before="", style_args=" kernel generic"),
+    # the general R*, m* path through the AVX2 kernel (auto takes AVX-512 where the CPU has it)
+    "polydisperse_avx2": dict(nprocs=1, newton="", style_args=" kernel avx2",
+                              before="group grown id 60:140:2\nset group grown diameter 1.003e-3\n"
+                                     "set group grown mass 5.3e-7"),
 }
+
+KERNEL_LOG_NAMES = {" kernel generic": "generic", " kernel avx2": "AVX2", " kernel avx512": "AVX-512"}
+
+
+def skip_without_kernel(style_args):
+    flags = {" kernel avx2": "avx2", " kernel avx512": "avx512f"}
+    flag = flags.get(style_args)
+    if flag and flag not in open("/proc/cpuinfo").read().split():
+        pytest.skip(f"this CPU has no {flag}")
 
 
 @pytest.mark.parametrize("variant", list(VARIANTS))
 def test_other_code_paths_equal_stock(configs, variant, tmp_path):
     v = dict(VARIANTS[variant])
     hmt_args = v.pop("style_args", "")
+    skip_without_kernel(hmt_args)
     restart = configs / "glide" / "final.restart"
     stock, hmt = both(lambda: continue_run(restart, "glide", "granular", tmp_path / "stock", steps=500, **v),
                       lambda: continue_run(restart, "glide", "granular/hmt", tmp_path / "hmt", steps=500,
                                            style_args=hmt_args, **v))
     for k in range(3):
         assert_same_state(stock[k], hmt[k], 1e-12, f"{variant} {k}")
-    if variant == "generic_kernel":
+    if hmt_args:
         log = (tmp_path / "hmt" / "log.lammps").read_text()
-        assert "Pair granular/hmt: generic contact kernel" in log
+        assert f"Pair granular/hmt: {KERNEL_LOG_NAMES[hmt_args]} contact kernel" in log
 
 
 # Particles rattling in cages: a crystal at alpha = 1 with the bulk shrunk to 0.97 d and random
@@ -368,8 +382,9 @@ REFUSED = {
     "per_type_coeff": ("pair_style granular/hmt\npair_coeff 1 1 1e6 0.6 0.45 0.1\n", "one material"),
     "stock_syntax": ("pair_style granular/hmt\npair_coeff * * hertz/material 1e6 0.6 0.45 tangential mindlin "
                      "NULL 1.0 0.1 damping tsuji\n", "expected 'pair_coeff * * E e nu mu'"),
-    "style_args": ("pair_style granular/hmt 0.002\n", "the only keyword is 'kernel auto|avx2|generic'"),
-    "kernel_value": ("pair_style granular/hmt kernel sse\n", "kernel value 'sse': must be auto, avx2 or generic"),
+    "style_args": ("pair_style granular/hmt 0.002\n", "the only keyword is 'kernel auto|avx512|avx2|generic'"),
+    "kernel_value": ("pair_style granular/hmt kernel sse\n",
+                     "kernel value 'sse': must be auto, avx512, avx2 or generic"),
     "kernel_missing": ("pair_style granular/hmt kernel\n", "kernel: missing value"),
     "bad_e": ("pair_style granular/hmt\npair_coeff * * 1e6 1.5 0.45 0.1\n", "restitution"),
     "no_ghost_velocity": (GOOD_PAIR + "comm_modify vel no\n", "comm_modify vel yes"),
@@ -506,6 +521,7 @@ NATIVE_VARIANTS = {
     "np2": dict(nprocs=2),
     "generic_kernel_np2": dict(nprocs=2, style_args=" kernel generic"),
     "avx2_kernel": dict(nprocs=1, style_args=" kernel avx2"),
+    "avx512_kernel_np2": dict(nprocs=2, style_args=" kernel avx512"),
     "newton_off_np2": dict(nprocs=2, newton="newton off on"),
     # unequal radii and masses (the general R*, m* path): every 7th particle 0.4 % larger, heavier
     "polydisperse": dict(nprocs=1, before="group grown id 1:288:7\nset group grown diameter 1.004e-3\n"
@@ -516,9 +532,8 @@ NATIVE_VARIANTS = {
 @pytest.mark.parametrize("variant", list(NATIVE_VARIANTS))
 def test_native_crystal_equals_stock(native_restart, variant, tmp_path):
     v = dict(NATIVE_VARIANTS[variant])
-    if "avx2" in v.get("style_args", "") and "avx2" not in open("/proc/cpuinfo").read():
-        pytest.skip("this CPU has no AVX2")
     hmt_args = v.pop("style_args", "")
+    skip_without_kernel(hmt_args)
     stock, hmt = both(lambda: native_run(native_restart, "granular", tmp_path / "stock", **v),
                       lambda: native_run(native_restart, "granular/hmt", tmp_path / "hmt", style_args=hmt_args,
                                          **v))
@@ -532,9 +547,8 @@ def test_native_crystal_equals_stock(native_restart, variant, tmp_path):
     assert np.max(np.abs(stock[2]["x"] - stock[0]["x"])) > 1e-6 * D
     log = (tmp_path / "hmt" / "log.lammps").read_text()
     assert "fix style: NEIGH_HISTORY, fix ID: NEIGH_HISTORY_GRANULAR" in log    # stock's history taken over
-    kernel = {" kernel generic": "generic", " kernel avx2": "AVX2"}.get(hmt_args)
-    if kernel:
-        assert f"Pair granular/hmt: {kernel} contact kernel" in log
+    if hmt_args:
+        assert f"Pair granular/hmt: {KERNEL_LOG_NAMES[hmt_args]} contact kernel" in log
 
 
 NATIVE_SPLIT_FIRST = """plugin load ${{plugin}}
