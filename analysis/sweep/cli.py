@@ -238,8 +238,9 @@ def main(argv=None):
     p.add_argument("--no-aggregate", action="store_true")
     p.add_argument("--second-pass", action="append", metavar="CLASS=RATE:KAPPA",
                    help="a two-pass preset's pass 2 for that class (glide or breakage) at RATE [1/s] (or 'deck': "
-                        "the fast deck's own rate for the case) from KAPPA times pass 1's first-drop strain on, or "
-                        "CLASS=none for no pass 2 (repeatable)")
+                        "the fast deck's own rate for the case) from KAPPA times pass 1's first-drop strain on (a fixed "
+                        "KAPPA, also for breakage, whose preset kappa follows pass 1's bend), or CLASS=none for no "
+                        "pass 2 (repeatable)")
     p.add_argument("--keep-restarts", action="store_true",
                    help="keep the shear.<step>.restart files of finished cases (default: deleted, final.restart kept)")
     p.set_defaults(func=cmd_run)
