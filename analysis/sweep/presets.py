@@ -45,7 +45,8 @@ STEPPED_BREAKAGE_KAPPA = 0.3
 # (analysis.elastic_departure). On the 20 grid cases where pass 1 bent, the slow first drop came at 1.01-3.5x
 # the fraction where the bend began; on the 5 where it did not, at 0.91-1.00 of gamma_f. So pass 2 turns at
 # 0.8 of that fraction, at least at 0.3, and at 0.8 where pass 1 does not bend: 56 % fewer steps at the
-# slow rate on the grid (docs/accuracy-vs-cost.md 5.19)
+# slow rate on the grid, and the `paper` sigma* to 0.46 % on the five breakage cases of its mu_c bisection
+# (docs/accuracy-vs-cost.md 5.19)
 STEPPED_BREAKAGE_KAPPA_MAX = 0.8
 STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE = 0.8
 # the second pass looks for its first drop from this long [s] after the turn on: the turn sets the crystal

@@ -39,6 +39,13 @@ def test_noise_of_a_percent_of_the_rise_does_not_move_it():
     assert departure_fraction(*bent(2.0, noise=1e-4), GAMMA_F) is None
 
 
+def test_a_steeper_window_is_a_departure_too():
+    """A staircase of slips (flat, then steep) is no elastic line: the first window steeper than
+    1/slope_frac of the reference slope is the departure."""
+    assert departure_fraction(*bent(0.5, soft=1.0 / DEFAULTS["slope_frac"] + 0.1), GAMMA_F) == pytest.approx(0.5)
+    assert departure_fraction(*bent(0.5, soft=1.0 / DEFAULTS["slope_frac"] - 0.05), GAMMA_F) is None
+
+
 def test_a_bend_in_the_last_rows_before_the_drop_is_not_a_departure():
     assert departure_fraction(*bent(DEFAULTS["stop"] + 0.01), GAMMA_F) is None
 
