@@ -375,11 +375,12 @@ void PairGranularHMT::compute(int eflag, int vflag)
    The inner loop, in three passes over batches of up to BATCH contacts:
      gather:  walk the neighbor lists, skip open pairs (zeroing a history
               that just opened), copy the inputs of touching pairs;
-     kernel:  the contact law, branch-free over the batch so that the
-              compiler can pair contacts in SIMD registers (sqrt and
-              division are correctly rounded in vector form too);
-     scatter: in the neighbor-list order, the Coulomb limit (rare branch),
-              history store, and the sums into f and torque.
+     kernel:  the contact law and the Coulomb limit, branch-free over the
+              batch so that the compiler can pair contacts in SIMD
+              registers (sqrt and division are correctly rounded in
+              vector form too); out: the force and torque terms;
+     scatter: in the neighbor-list order, the history store and the sums
+              into f and torque.
    Per contact the arithmetic is that of stock pair granular for its
    retained terms, in the same order: the dropped z terms are exact zeros
    there (x + 0 = x), a selected branch value equals the branch taken, and
@@ -399,14 +400,12 @@ constexpr int BATCH = 128;
 
 struct ContactBatch {
   // inputs
-  double delx[BATCH], dely[BATCH], rsq[BATCH];
+  double delx[BATCH], dely[BATCH];
   double vr1[BATCH], vr2[BATCH], wr3[BATCH];
-  double h0[BATCH], h1[BATCH];
+  double h0[BATCH], h1[BATCH];                              // the displacement, updated in place
   double radi[BATCH], radj[BATCH], mi[BATCH], mj[BATCH];    // unequal particles only
-  // outputs of the kernel
-  double nx[BATCH], ny[BATCH], delta[BATCH], fntot[BATCH], damp[BATCH];
-  double vtr1[BATCH], vtr2[BATCH], fscrit[BATCH], k_t[BATCH];
-  double fs1[BATCH], fs2[BATCH], fs[BATCH];
+  // outputs of the kernel: the force on i and the torques on i and j (ti, tj: subtracted)
+  double fx[BATCH], fy[BATCH], ti[BATCH], tj[BATCH];
   // where each contact goes
   int i[BATCH], j[BATCH];
   double *history[BATCH];
@@ -414,10 +413,10 @@ struct ContactBatch {
 
 struct ContactLaw {
   double kn, kt, damp_coeff, mu, dt;
-  double radsum0, reff0, meff0;    // identical particles
+  double r0, radsum0, reff0, meff0;    // identical particles
 };
 
-// the contact law for contacts [0, n) of the batch
+// the contact law for contacts [0, n) of the batch, up to the terms the scatter pass sums
 template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
 HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
                                             const ContactLaw &law, const int n)
@@ -426,21 +425,25 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
   const double radsum0 = law.radsum0, reff0 = law.reff0, meff0 = law.meff0;
 
   for (int k = 0; k < n; k++) {
-    const double r = sqrt(b.rsq[k]);
+    const double delx = b.delx[k], dely = b.dely[k];
+    const double r = sqrt(delx * delx + dely * dely);
     const double rinv = 1.0 / r;
-    const double nx = b.delx[k] * rinv;
-    const double ny = b.dely[k] * rinv;
+    const double nx = delx * rinv;
+    const double ny = dely * rinv;
     const double vr1 = b.vr1[k], vr2 = b.vr2[k], wr3 = b.wr3[k];
     const double vnnr = vr1 * nx + vr2 * ny;
 
-    double radsum, reff, meff;
+    double radi, radj, radsum, reff, meff;
     if (IDENTICAL) {
+      radi = radj = law.r0;
       radsum = radsum0;
       reff = reff0;
       meff = meff0;
     } else {
-      radsum = b.radi[k] + b.radj[k];
-      reff = b.radi[k] * b.radj[k] / radsum;
+      radi = b.radi[k];
+      radj = b.radj[k];
+      radsum = radi + radj;
+      reff = radi * radj / radsum;
       meff = b.mi[k] * b.mj[k] / (b.mi[k] + b.mj[k]);
     }
     const double delta = radsum - r;
@@ -451,10 +454,10 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
     const double damp = StockArithmetic::eta(dampc, meff, kn, a, fne, delta);
     const double fntot = fne - damp * vnnr;
     if (!FRICTION) {
-      b.nx[k] = nx;
-      b.ny[k] = ny;
-      b.delta[k] = delta;
-      b.fntot[k] = fntot;
+      // stock: F_t = +-0 on the Coulomb limit 0, so F = n F_n + (+-0) and the torque terms are +-0; the
+      // history it stores then has no effect on any force (docs/pair_granular_hmt.md), it stays 0 here
+      b.fx[k] = nx * fntot;
+      b.fy[k] = ny * fntot;
       continue;
     }
 
@@ -481,24 +484,29 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
       h1 += vtr2 * dt;
     }
 
-    // Mindlin spring + damping (the Coulomb limit is applied in the scatter pass)
-    const double fs1 = -k_t * h0 - damp * vtr1;
-    const double fs2 = -k_t * h1 - damp * vtr2;
+    // Mindlin spring + damping
+    double fs1 = -k_t * h0 - damp * vtr1;
+    double fs2 = -k_t * h1 - damp * vtr2;
+    const double fs = sqrt(fs1 * fs1 + fs2 * fs2);
 
-    b.nx[k] = nx;
-    b.ny[k] = ny;
-    b.delta[k] = delta;
-    b.fntot[k] = fntot;
-    b.damp[k] = damp;
-    b.vtr1[k] = vtr1;
-    b.vtr2[k] = vtr2;
-    b.fscrit[k] = fscrit;
-    b.k_t[k] = k_t;
-    b.h0[k] = h0;
-    b.h1[k] = h1;
-    b.fs1[k] = fs1;
-    b.fs2[k] = fs2;
-    b.fs[k] = sqrt(fs1 * fs1 + fs2 * fs2);
+    // Coulomb limit: past it the displacement is reset to give F_t on the limit (zero F_t without a
+    // displacement). Both outcomes are computed and stock's branch is selected, so the batch stays
+    // branch-free: the sliding contacts are not predictable at small mu.
+    double slid1 = fs1, slid2 = fs2, slid_h0, slid_h1;
+    StockArithmetic::slide(fscrit, fs, -1.0 / k_t, damp, vtr1, vtr2, slid1, slid2, slid_h0, slid_h1);
+    const bool sliding = fs > fscrit;
+    const bool reset = sliding && (h0 * h0 + h1 * h1 != 0.0);
+    fs1 = reset ? slid1 : (sliding ? 0.0 : fs1);
+    fs2 = reset ? slid2 : (sliding ? 0.0 : fs2);
+    b.h0[k] = reset ? slid_h0 : h0;
+    b.h1[k] = reset ? slid_h1 : h1;
+
+    const double tor3 = nx * fs2 - ny * fs1;
+    const double half_delta = 0.5 * delta;
+    b.fx[k] = nx * fntot + fs1;
+    b.fy[k] = ny * fntot + fs2;
+    b.ti[k] = (radi - half_delta) * tor3;
+    b.tj[k] = (radj - half_delta) * tor3;
   }
 }
 
@@ -590,6 +598,7 @@ void PairGranularHMT::eval()
   law.dt = update->dt;
   // identical particles: the pair constants (stock's expressions, evaluated once)
   const double r0 = IDENTICAL ? radius[0] : 0.0, m0 = IDENTICAL ? rmass[0] : 0.0;
+  law.r0 = r0;
   law.radsum0 = r0 + r0;
   law.reff0 = IDENTICAL ? r0 * r0 / law.radsum0 : 0.0;
   law.meff0 = IDENTICAL ? m0 * m0 / (m0 + m0) : 0.0;
@@ -640,7 +649,6 @@ void PairGranularHMT::eval()
 
         b.delx[n] = delx;
         b.dely[n] = dely;
-        b.rsq[n] = rsq;
         b.vr1[n] = vxi - v[3 * j];
         b.vr2[n] = vyi - v[3 * j + 1];
         if (FRICTION) {
@@ -656,7 +664,7 @@ void PairGranularHMT::eval()
         }
         b.i[n] = i;
         b.j[n] = j;
-        b.history[n] = history;
+        if (FRICTION) b.history[n] = history;
         n++;
       }
       if (n == BATCH) break;
@@ -681,50 +689,19 @@ void PairGranularHMT::eval()
         fyi = f[3 * i + 1];
         tzi = torque[3 * i + 2];
       }
-      const double nx = b.nx[k], ny = b.ny[k], fntot = b.fntot[k];
-      if (!FRICTION) {
-        // stock: F_t = +-0 on the Coulomb limit 0, so F = n F_n + (+-0) and the torque terms are +-0; the
-        // history it stores then has no effect on any force (docs/pair_granular_hmt.md), it stays 0 here
-        const double fx = nx * fntot;
-        const double fy = ny * fntot;
-        fxi += fx;
-        fyi += fy;
-        if (NEWTON_PAIR || j < nlocal) {
-          f[3 * j] -= fx;
-          f[3 * j + 1] -= fy;
-        }
-        if (EVFLAG) ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fx, fy, 0.0, b.delx[k], b.dely[k], 0.0);
-        continue;
-      }
-      double h0 = b.h0[k], h1 = b.h1[k];
-      double fs1 = b.fs1[k], fs2 = b.fs2[k];
-      const double fs = b.fs[k], fscrit = b.fscrit[k];
-      if (fs > fscrit) {
-        // Coulomb limit: the displacement is reset to give F_t on the limit
-        if (h0 * h0 + h1 * h1 != 0.0) {
-          StockArithmetic::slide(fscrit, fs, -1.0 / b.k_t[k], b.damp[k], b.vtr1[k], b.vtr2[k], fs1, fs2, h0, h1);
-        } else {
-          fs1 = fs2 = 0.0;
-        }
-      }
-      double *const history = b.history[k];
-      history[0] = h0;
-      history[1] = h1;
-
-      const double fx = nx * fntot + fs1;
-      const double fy = ny * fntot + fs2;
-      const double tor3 = nx * fs2 - ny * fs1;
-      const double half_delta = 0.5 * b.delta[k];
-      const double radi = IDENTICAL ? r0 : b.radi[k];
-      const double radj = IDENTICAL ? r0 : b.radj[k];
-
+      const double fx = b.fx[k], fy = b.fy[k];
       fxi += fx;
       fyi += fy;
-      tzi -= (radi - half_delta) * tor3;
+      if (FRICTION) {
+        double *const history = b.history[k];
+        history[0] = b.h0[k];
+        history[1] = b.h1[k];
+        tzi -= b.ti[k];
+      }
       if (NEWTON_PAIR || j < nlocal) {
         f[3 * j] -= fx;
         f[3 * j + 1] -= fy;
-        torque[3 * j + 2] -= (radj - half_delta) * tor3;
+        if (FRICTION) torque[3 * j + 2] -= b.tj[k];
       }
       if (EVFLAG) ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fx, fy, 0.0, b.delx[k], b.dely[k], 0.0);
     }

@@ -508,11 +508,12 @@ def native_restart(tmp_path_factory):
     return base / "native.restart"
 
 
-def native_run(restart, pair, workdir, nprocs=1, steps=1000, newton="", before="", style_args=""):
+def native_run(restart, pair, workdir, nprocs=1, steps=1000, newton="", before="", style_args="", mu=None):
     script = NATIVE_CONTINUE.format(restart=restart, pair=pair_lines(pair, style_args), newton=newton,
                                     before=before, steps=steps, dump0=DUMP.format(name="f0.dump"),
                                     dump1=DUMP.format(name="f1.dump"), dump2=DUMP.format(name="f2.dump"))
-    run_script(script, workdir, nprocs=nprocs, timeout=300, variables=NATIVE_VARIABLES)
+    variables = dict(NATIVE_VARIABLES, **({} if mu is None else {"mu": mu}))
+    run_script(script, workdir, nprocs=nprocs, timeout=300, variables=variables)
     return [read_atoms(workdir / f"f{k}.dump") for k in range(3)]
 
 
@@ -523,6 +524,9 @@ NATIVE_VARIANTS = {
     "avx2_kernel": dict(nprocs=1, style_args=" kernel avx2"),
     "avx512_kernel_np2": dict(nprocs=2, style_args=" kernel avx512"),
     "newton_off_np2": dict(nprocs=2, newton="newton off on"),
+    # the grid's small-mu regime: with a limit of 3e-3 |F_n| in the shaken crystal, sliding and sticking
+    # contacts mix within every batch (the kernel selects stock's Coulomb branch per contact)
+    "small_mu_np2": dict(nprocs=2, mu=0.003),
     # unequal radii and masses (the general R*, m* path): every 7th particle 0.4 % larger, heavier
     "polydisperse": dict(nprocs=1, before="group grown id 1:288:7\nset group grown diameter 1.004e-3\n"
                          "set group grown mass 1.4e-6"),
