@@ -91,6 +91,14 @@ STEPPED_BREAKAGE_STOP = CLASSIFIER_DEFAULTS["dz_threshold"]
 
 # ---- presets ------------------------------------------------------------------------------------------
 
+def small_mu_regimes(table, post_yield, **variables):
+    """A preset's 'regimes' from a (mu_max, rate, cap) table: per regime its rate and strain cap, post_yield
+    past the first drop, snapshots at the ends only, rare checkpoints, and the given variables."""
+    return tuple((mu_max, dict(rate=rate, post_yield=post_yield, strain=cap, snap_strain=1, restart_every=100000,
+                               **variables))
+                 for mu_max, rate, cap in table)
+
+
 def _fast_deck_or_main():
     return DECK_FAST if DECK_FAST.exists() else DECK_MAIN
 
@@ -153,9 +161,7 @@ PRESETS = {
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, post_yield=CLASSIFY_WINDOW,
                        snap_strain=0.01, restart_every=20000),
-        regimes=tuple((mu_max, dict(rate=rate, post_yield=SMALL_MU_POST_YIELD, strain=cap, snap_strain=1,
-                                    restart_every=100000))
-                      for mu_max, rate, cap in SMALL_MU_REGIMES),
+        regimes=small_mu_regimes(SMALL_MU_REGIMES, SMALL_MU_POST_YIELD),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         # `analysis.sweep study`: control crystals (no dislocation) and mu_c bisected to +-0.01 (issue #11)
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
@@ -176,10 +182,9 @@ PRESETS = {
                        rate=STEPPED_FAST_RATE, peierls_samples=STEPPED_FAST_SAMPLES, post_yield=CLASSIFY_WINDOW,
                        breakage_stop=STEPPED_BREAKAGE_STOP, snap_strain=0.01, restart_every=1000,
                        relax_damp=STEPPED_RELAX_DAMP, relax_damp_from=STEPPED_RELAX_DAMP_FROM),
-        regimes=tuple((mu_max, dict(rate=rate, post_yield=STEPPED_POST_YIELD, strain=cap, snap_strain=1,
-                                    restart_every=100000, relax_tol_ke=DECK_RELAX_TOL_KE, relax_damp=0,
-                                    relax_damp_from=0, peierls_samples=FAST_DECK_SAMPLES, breakage_stop=0))
-                      for mu_max, rate, cap in STEPPED_SMALL_MU_REGIMES),
+        regimes=small_mu_regimes(STEPPED_SMALL_MU_REGIMES, STEPPED_POST_YIELD, relax_tol_ke=DECK_RELAX_TOL_KE,
+                                 relax_damp=0, relax_damp_from=0, peierls_samples=FAST_DECK_SAMPLES,
+                                 breakage_stop=0),
         second_pass=dict(classes={"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA),
                                   "breakage": dict(rate=STEPPED_BREAKAGE_RATE, kappa=STEPPED_BREAKAGE_KAPPA,
                                                    kappa_max=STEPPED_BREAKAGE_KAPPA_MAX,
