@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from ..files import write_json_atomic, write_text_atomic
@@ -28,6 +29,30 @@ def _tail(path, nbytes=16384):
             return fh.read().decode(errors="replace")
     except OSError:
         return ""
+
+
+def map_in_processes(fn, items, workers=None):
+    """[(fn(item), None) or (None, exception)] for each item, in up to `workers` processes (default: one
+    per core; one: in this process). The summaries and second-pass plans between two launches are CPU-bound
+    Python of a second or less each, run while the cores are otherwise idle."""
+    items = list(items)
+    workers = min(len(items), workers or os.cpu_count() or 1)
+
+    def one(item):
+        try:
+            return fn(item), None
+        except Exception as exc:   # noqa: BLE001 - the caller decides per item
+            return None, exc
+
+    if workers <= 1:
+        return [one(item) for item in items]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = [pool.submit(fn, item) for item in items]
+        out = []
+        for fut in futures:
+            exc = fut.exception()
+            out.append((None, exc) if exc is not None else (fut.result(), None))
+        return out
 
 
 def failed_cases(work, k):
@@ -80,6 +105,7 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
     summarize_while_running = (os.cpu_count() or 1) > nprocs
 
     def harvest(running=False):
+        todo = []
         for c in cases:
             if c["name"] in seen_done and c["name"] in summarized:
                 continue
@@ -95,13 +121,15 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
                         # starts from one (analysis.sweep.second_pass prunes them then)
                         for r in Path(c["dir"]).glob("shear.*.restart"):
                             r.unlink(missing_ok=True)
-                    try:
-                        ensure_summary(c["dir"])
-                    except SweepInterrupted:
-                        raise                  # a signal during a summary stops the sweep, as anywhere else
-                    except Exception as exc:   # noqa: BLE001 - a summary failure must not stop the sweep
-                        log(f"sweep: {c['name']}: summary failed: {exc}")
-                    summarized.add(c["name"])
+                    todo.append(c)
+        # while a launch runs, only on the cores it leaves free
+        free = (os.cpu_count() or 1) - (nprocs if running else 0)
+        for c, (_, exc) in zip(todo, map_in_processes(ensure_summary, [c["dir"] for c in todo], max(1, free))):
+            if isinstance(exc, SweepInterrupted):
+                raise exc              # a signal during a summary stops the sweep, as anywhere else
+            if exc is not None:        # a summary failure must not stop the sweep
+                log(f"sweep: {c['name']}: summary failed: {exc}")
+            summarized.add(c["name"])
 
     harvest()
     proc = None

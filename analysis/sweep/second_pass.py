@@ -15,7 +15,7 @@ from pathlib import Path
 from .cases import PASS2_DIR, is_finished, restart_readable, restart_step
 from .presets import DECK_RATE, fmt_num
 from .results import ensure_summary
-from .runner import run_cases
+from .runner import map_in_processes, run_cases
 from ..elastic_departure import departure_fraction
 from ..series import gamma_at_step, read_series, wall_mean
 
@@ -64,13 +64,13 @@ def rate_rule_of_case(case_dir):
     return _first_log_value(case_dir, RATE_RULE_RE)
 
 
-def kappa_of_case(case_dir, per_class, gamma_fast):
+def kappa_of_case(series, per_class, gamma_fast):
     """The turn's kappa for a class entry of the spec: its 'kappa'; with a 'kappa_max', kappa_per_departure
-    times the strain fraction at which pass 1's sigma_xy left its elastic line (analysis.elastic_departure),
-    clipped to [kappa, kappa_max], and kappa_max where it did not leave it before the first drop."""
+    times the strain fraction at which pass 1's sigma_xy (series: its shear.csv) left its elastic line
+    (analysis.elastic_departure), clipped to [kappa, kappa_max], and kappa_max where it did not leave it
+    before the first drop."""
     if "kappa_max" not in per_class:
         return per_class["kappa"]
-    series = read_series(Path(case_dir) / "shear.csv")
     sxy, _ = wall_mean(series)
     f = departure_fraction(series["gamma"], sxy, gamma_fast)
     if f is None:
@@ -78,11 +78,10 @@ def kappa_of_case(case_dir, per_class, gamma_fast):
     return min(per_class["kappa_max"], max(per_class["kappa"], per_class["kappa_per_departure"] * f))
 
 
-def checkpoint_before(case_dir, strain):
+def checkpoint_before(case_dir, strain, series):
     """Newest readable shear.<step>.restart of a case whose step lies at or below `strain` (from the case's
-    own series), or None."""
+    own series, its shear.csv), or None."""
     case_dir = Path(case_dir)
-    series = read_series(case_dir / "shear.csv")
     for path in sorted(case_dir.glob("shear.*.restart"), key=restart_step, reverse=True):
         g = gamma_at_step(restart_step(path), series)
         if g is not None and g <= strain and restart_readable(path):
@@ -126,7 +125,8 @@ def second_pass_case(case):
         ramp = shear_ramp_of_case(cdir)
         if ramp is None:
             raise SecondPassError(f"{cdir}: no 'Shear ramp:' line in log.lammps (a second pass needs the ramped shear)")
-        kappa = kappa_of_case(cdir, per_class, y["gamma"])
+        series = read_series(cdir / "shear.csv")
+        kappa = kappa_of_case(series, per_class, y["gamma"])
         stepped = stepped_pass(fast, y["gamma"], slow, kappa, cdir / "relaxed.restart", settle=spec["settle"],
                                post_yield=fmt_num(spec["post_yield"]))
         approach = float(stepped["approach_strain"])
@@ -134,7 +134,7 @@ def second_pass_case(case):
             # too early a first drop for the start ramp and the turn: the whole shear at the slow rate
             stepped.update(approach_strain="0", approach_rate=stepped["rate"])
         else:
-            ckpt = checkpoint_before(cdir, turn_start_strain(approach, fast, slow, ramp))
+            ckpt = checkpoint_before(cdir, turn_start_strain(approach, fast, slow, ramp), series)
             if ckpt is not None:   # else: stepped from the relaxed crystal
                 stepped.update(resume="yes", restart_file=str(ckpt))
         variables = dict(v, snap_strain="1", restart_every=str(spec["restart_every"]),
@@ -158,10 +158,10 @@ def run_two_pass(cases, work=None, **run_kw):
     res = run_cases(cases, **run_kw)
     prune = run_kw.get("prune_restarts", True)
     second = []
-    for c in cases:
-        if not c.get("second_pass"):
-            continue
-        p2 = second_pass_case(c)
+    firsts = [c for c in cases if c.get("second_pass")]
+    for c, (p2, exc) in zip(firsts, map_in_processes(second_pass_case, firsts)):
+        if exc is not None:
+            raise exc
         if prune:
             prune_checkpoints(c, keep=p2["variables"]["restart_file"] if p2 else None)
         if p2 is not None:

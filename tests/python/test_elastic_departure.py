@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from analysis.elastic_departure import DEFAULTS, departure_fraction
-from analysis.series import COLUMNS
+from analysis.series import COLUMNS, read_series
 from analysis.sweep.presets import PRESETS
 from analysis.sweep.second_pass import kappa_of_case
 
@@ -72,6 +72,7 @@ def write_shear_csv(path, g, s):
 def test_the_paper_stepped_breakage_turn(tmp_path, bend, kappa):
     entry = PRESETS["paper-stepped"]["second_pass"]["classes"]["breakage"]
     write_shear_csv(tmp_path / "shear.csv", *bent(bend))
-    assert kappa_of_case(tmp_path, entry, GAMMA_F) == pytest.approx(kappa)
+    series = read_series(tmp_path / "shear.csv")
+    assert kappa_of_case(series, entry, GAMMA_F) == pytest.approx(kappa)
     # an entry without kappa_max (glide, or --second-pass CLASS=RATE:KAPPA) keeps its own kappa
-    assert kappa_of_case(tmp_path, dict(rate="deck", kappa=0.3), GAMMA_F) == 0.3
+    assert kappa_of_case(series, dict(rate="deck", kappa=0.3), GAMMA_F) == 0.3

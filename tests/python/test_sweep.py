@@ -488,6 +488,12 @@ def test_rejected_case_ends_cleanly_under_partitions(tmp_path):
     assert "nu = 0.7 must lie in (-1, 0.5]" in (Path(bad["dir"]) / "log.lammps").read_text()
 
 
+def _interrupted_summary(case_dir):
+    # module level: the summaries run in worker processes, which take the function by name
+    from analysis.sweep import runner
+    raise runner.SweepInterrupted("signal 15")
+
+
 def test_signal_during_a_summary_stops_the_sweep(tmp_path, tiny, monkeypatch):
     """A SIGTERM that arrives while a finished case is summarised stops the sweep (SweepInterrupted), like one
     arriving anywhere else: before the fix the summary's error handler took it for a failed summary, the
@@ -499,11 +505,26 @@ def test_signal_during_a_summary_stops_the_sweep(tmp_path, tiny, monkeypatch):
     cases = presets.grid_cases(copy, "tiny")
     assert all(is_finished(c["dir"]) for c in cases)
 
-    def interrupted(case_dir):
-        raise runner.SweepInterrupted("signal 15")
-
-    monkeypatch.setattr(runner, "ensure_summary", interrupted)
+    monkeypatch.setattr(runner, "ensure_summary", _interrupted_summary)
     logged = []
     with pytest.raises(runner.SweepInterrupted):
         runner.run_cases(cases, progress=False, log=logged.append)
     assert not any("summary failed" in m for m in logged)
+
+
+def _square_or_fail(x):
+    if x == 3:
+        raise ValueError("three")
+    return x * x, os.getpid()
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_map_in_processes(workers):
+    """The summaries between launches: results in the items' order, an item's exception returned in its place
+    (the others still done), one worker in this process, more in others."""
+    from analysis.sweep.runner import map_in_processes
+    out = map_in_processes(_square_or_fail, range(6), workers)
+    assert [r[0] if r else None for r, _ in out] == [0, 1, 4, None, 16, 25]
+    assert [type(e).__name__ if e else None for _, e in out] == [None] * 3 + ["ValueError"] + [None] * 2
+    pids = {r[1] for r, _ in out if r}
+    assert (pids == {os.getpid()}) == (workers == 1)
