@@ -44,6 +44,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <type_traits>
@@ -346,12 +347,18 @@ void PairGranularHMT::compute(int eflag, int vflag)
   const double *rmass = atom->rmass;
   bool identical = nall > 0;
   if (identical) {
-    const double r0 = radius[0], m0 = rmass[0];
-    for (int i = 1; i < nall; i++)
-      if (radius[i] != r0 || rmass[i] != m0) {
-        identical = false;
-        break;
-      }
+    // compared as bit patterns without an early exit, so that the compiler vectorises the scan (1-2 % of a
+    // step otherwise): equal bits are equal values; +0 and -0 take the general path
+    uint64_t r0, m0, differ = 0;
+    std::memcpy(&r0, radius, sizeof r0);
+    std::memcpy(&m0, rmass, sizeof m0);
+    for (int i = 1; i < nall; i++) {
+      uint64_t r, m;
+      std::memcpy(&r, radius + i, sizeof r);
+      std::memcpy(&m, rmass + i, sizeof m);
+      differ |= (r ^ r0) | (m ^ m0);
+    }
+    identical = differ == 0;
   }
 
   const bool update_history = !update->setupflag;
