@@ -437,7 +437,7 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
     const double rinv = 1.0 / r;
     const double nx = delx * rinv;
     const double ny = dely * rinv;
-    const double vr1 = b.vr1[k], vr2 = b.vr2[k], wr3 = b.wr3[k];
+    const double vr1 = b.vr1[k], vr2 = b.vr2[k];
     const double vnnr = vr1 * nx + vr2 * ny;
 
     double radi, radj, radsum, reff, meff;
@@ -468,7 +468,8 @@ HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
       continue;
     }
 
-    // relative tangential velocity of the contact point (omega along z only)
+    // relative tangential velocity of the contact point (omega along z only; wr3 is gathered with friction)
+    const double wr3 = b.wr3[k];
     const double vtr1 = (vr1 - nx * vnnr) + ny * wr3;
     const double vtr2 = (vr2 - ny * vnnr) - nx * wr3;
 

@@ -512,7 +512,9 @@ def native_run(restart, pair, workdir, nprocs=1, steps=1000, newton="", before="
     script = NATIVE_CONTINUE.format(restart=restart, pair=pair_lines(pair, style_args), newton=newton,
                                     before=before, steps=steps, dump0=DUMP.format(name="f0.dump"),
                                     dump1=DUMP.format(name="f1.dump"), dump2=DUMP.format(name="f2.dump"))
-    variables = dict(NATIVE_VARIABLES, **({} if mu is None else {"mu": mu}))
+    variables = dict(NATIVE_VARIABLES)
+    if mu is not None:
+        variables["mu"] = mu
     run_script(script, workdir, nprocs=nprocs, timeout=300, variables=variables)
     return [read_atoms(workdir / f"f{k}.dump") for k in range(3)]
 
