@@ -3,7 +3,8 @@ the grid cases only (dislocation yes, mu on the preset's grid; bisection and con
 
     python3 -m analysis.grid_tables runs/paper_study/results.csv [--mus 0 1e-4 ...] > tables.md
 
-Cells: the class letter with D_Z per column; sigma*_xy/E (in brackets sigma_xy,max/E where there is no first
+Cells: the class letter with the defects the shear made (excess_max) and the core's v_d/(N_x v_w), and in
+brackets the former D_Z/psi6 rule's letter where it differs, and D_Z per column; sigma*_xy/E (in brackets sigma_xy,max/E where there is no first
 drop); sigma*_yy/E; their ratio; gamma*; the drop over E and over the noise; sigma*_xy/E under 1 % and 5 %
 drop fractions; Z-bar at the start and end of the shear; the wall time per case and its relaxation + shear
 steps. Numbers to 3 significant digits, '–' where the quantity is undefined.
@@ -22,8 +23,15 @@ def _g(v, digits=3):
 
 
 def _class(r):
-    return f"{CLASS_LETTER.get(r.get('class'), '?')} {r['dZ_per_column']:.2f}" if r.get("dZ_per_column") is not None \
-        else CLASS_LETTER.get(r.get("class"), "?")
+    """'G 0 / 1.01' (class, excess_max, glide ratio), '(was B)' where the former rule differs."""
+    letter = CLASS_LETTER.get(r.get("class"), "?")
+    old = CLASS_LETTER.get(r.get("class_dz_psi6"))
+    cell = f"{letter} {_g(r.get('excess_max'))} / {_g(r.get('glide_ratio'))}"
+    return cell + (f" (was {old})" if old and old != letter else "")
+
+
+def _dz(r):
+    return _g(r.get("dZ_per_column"), 2)
 
 
 def _sxy(r):
@@ -42,7 +50,9 @@ def _cost(r):
 
 
 TABLES = (
-    ("class (G glide, B breakage, N no first drop) and D_Z per column", _class),
+    ("class (G glide, B breakage, N no first drop) / defects made by the shear / v_d/(N_x v_w); (was X): the "
+     "former D_Z/ψ6 rule's class", _class),
+    ("D_Z: contact ends changed per lattice column (the former rule's measure)", _dz),
     ("σ*_xy/E (first drop; in brackets the largest σ_xy/E when there is none)", _sxy),
     ("σ*_yy/E", lambda r: _g(r.get("sigma_yy_star_over_E"))),
     ("σ*_xy/σ*_yy", lambda r: _g(r.get("ratio"))),

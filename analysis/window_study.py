@@ -1,11 +1,12 @@
 """How long must the shear go on after the first drop for the glide/breakage class to be final?
 
 Re-classifies finished cases (analysis.classify) as if their shear had stopped `window` strain after the
-first drop: the Zbar trace is cut at gamma* + window and D_psi is taken from the last shear.dump frame at or
-before that strain. A case whose class does not change for any window >= w needs no longer post-yield
-shear than w; the deck's post_yield is that window (issue #15, docs/accuracy-vs-cost.md).
+first drop: the class of analysis.classify from the defect counts of the shear.dump frames up to gamma* + window
+(summary.json's defect_counts, analysis.defect_trace) and the core's v_d/(N_x v_w) up to there, compared with
+the reference class, the one at the paper's gamma ~ 0.13 (analysis.classify.REFERENCE_STRAIN). A shorter post-yield window is a lever only for the
+cases where it gives the reference class (docs/sweeps.md).
 
-    python3 -m analysis.window_study runs/paper --windows 0.005 0.01 0.02 0.03 --csv out.csv
+    python3 -m analysis.window_study runs/ref013 --windows 0.01 0.02 0.03 --csv out.csv
 """
 import argparse
 import csv
@@ -13,64 +14,29 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
-
-from .atom_types import BOTTOM as BOTTOM_TYPE
-from .atom_types import BULK_TYPES
-from .classify import classify_series
-from .coordination import zbar_trace
-from .dump import frame_steps, iter_dump_steps
-from .hexatic import psi6_summary
-from .series import gamma_at_step, read_series
-
-
-def _frames_by_strain(cdir, series):
-    """[(gamma, step)] of the complete shear.dump frames, sorted by strain."""
-    path = cdir / "shear.dump"
-    if not path.exists():
-        return []
-    out = []
-    for step in sorted(set(frame_steps(path))):
-        g = gamma_at_step(step, series)
-        if g is not None:
-            out.append((g, step))
-    return sorted(out)
+from .classify import core_kinematics, defect_class
+from .defect_trace import truncated
+from .series import read_series
 
 
 def truncated_classes(case_dir, windows):
-    """{window: class block} of a finished case (summary.json with a first drop), each as classify_series
-    gives it for the shear cut at gamma* + window; None if the case has no first drop or no relaxed frame."""
-    cdir = Path(case_dir)
-    summary = json.loads((cdir / "summary.json").read_text())
+    """{window: defect_class block} of a finished case (summary.json with a first drop and defect counts) for
+    the shear cut at gamma* + window; None if the case has no first drop."""
+    summary = json.loads((Path(case_dir) / "summary.json").read_text())
     y = summary["results"].get("yield")
     if not y:
         return None
-    g_star = float(y["gamma"])
-    series = read_series(cdir / "shear.csv")
-    zg, zz, _ = zbar_trace(cdir)
-    relaxed = next(iter_dump_steps(cdir / "relaxed.dump", frame_steps(cdir / "relaxed.dump")[-1:]), None)
-    if relaxed is None:
-        return None
-    types = relaxed["columns"]["type"]
-    per_column = np.sum(np.isin(types, BULK_TYPES)) / np.sum(types == BOTTOM_TYPE)
-    psi_relaxed = psi6_summary(relaxed)["local"]
-    frames = _frames_by_strain(cdir, series)
-    psi_cache = {}
+    counts = summary["sweep"]["defect_counts"]
+    p = summary.get("parameters") or {}
+    series = read_series(Path(case_dir) / "shear.csv")
     out = {}
     for w in windows:
-        cut = g_star + w
-        keep = zg <= cut
-        before = [s for g, s in frames if g <= cut]
-        psi_drop = None
-        if before:
-            step = before[-1]
-            if step not in psi_cache:
-                frame = next(iter_dump_steps(cdir / "shear.dump", [step]))
-                psi_cache[step] = psi6_summary(frame)["local"]
-            psi_drop = psi_relaxed - psi_cache[step]
-        block = classify_series(zg[keep], zz[keep], True, per_column, psi_drop)
-        block["gamma_end"] = float(zg[keep][-1]) if keep.any() else None
-        out[w] = block
+        cut = float(y["gamma"]) + w
+        kin = None
+        if all(k in p for k in ("Nx", "Ny", "alpha", "d")):
+            kin, _ = core_kinematics(series, y["index"], p["Nx"], p["Ny"], p["alpha"] * p["d"], until=cut)
+        out[w] = defect_class(truncated(counts, cut), True, at=cut, ratio=kin["ratio"] if kin else None)
+        out[w]["glide_ratio"] = kin["ratio"] if kin else None
     return out
 
 
@@ -78,28 +44,31 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="python3 -m analysis.window_study", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", help="sweep output directories (case directories with summary.json)")
-    ap.add_argument("--windows", nargs="+", type=float, default=[0.005, 0.01, 0.02, 0.03, 0.05])
+    ap.add_argument("--windows", nargs="+", type=float, default=[0.01, 0.02, 0.03, 0.05])
     ap.add_argument("--csv", help="write one row per case and window")
     args = ap.parse_args(argv)
     rows, changed = [], 0
     for run in args.runs:
         for cdir in sorted(p.parent for p in Path(run).glob("*/summary.json")):
             summary = json.loads((cdir / "summary.json").read_text())
-            full = (summary.get("sweep") or {}).get("class")
+            sweep = summary.get("sweep") or {}
+            full = sweep.get("class")
+            if full is None or "defect_counts" not in sweep:
+                continue
             res = truncated_classes(cdir, args.windows)
-            if res is None or full is None:
+            if res is None:
                 continue
             classes = [res[w]["class"] for w in args.windows]
             flag = "" if all(c == full for c in classes) else "  <- differs"
             changed += bool(flag)
-            print(f"{cdir.name:28s} full {full:9s} " + " ".join(
-                f"{w:g}:{res[w]['class'][0]}({res[w]['dz_per_column']:.2f},"
-                f"{(res[w]['psi6_drop_per_column'] or 0):.2f})" for w in args.windows) + flag)
+            print(f"{cdir.name:28s} reference {full:9s} at {sweep.get('class_strain') or 0:.4f} " + " ".join(
+                f"{w:g}:{(res[w]['class'] or '-')[0]}({res[w]['excess_max']})" for w in args.windows) + flag)
             for w in args.windows:
-                rows.append(dict(case=cdir.name, run=run, window=w, full_class=full, **{
-                    k: res[w][k] for k in ("class", "dz_per_column", "psi6_drop_per_column", "gamma_end")}))
-    print(f"{changed} case(s) whose class differs from the full shear's at some window")
-    if args.csv:
+                rows.append(dict(case=cdir.name, run=run, window=w, reference_class=full,
+                                 **{k: res[w].get(k) for k in ("class", "class_strain", "excess_max",
+                                                                "glide_ratio")}))
+    print(f"{changed} case(s) whose class differs from the reference class at some window")
+    if args.csv and rows:
         with open(args.csv, "w", newline="") as fh:
             wr = csv.DictWriter(fh, fieldnames=list(rows[0]))
             wr.writeheader()

@@ -5,6 +5,8 @@ import csv
 import io
 import json
 import math
+import os
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from ..case_summary import summarize
@@ -21,26 +23,15 @@ def summarize_case(case_dir, **thresholds):
     cdir = Path(case_dir)
     summary = summarize(cdir)
     lt = loop_time(cdir / "log.lammps")
-    block = classify_case(cdir, summary["results"]["yield"] is not None, **thresholds)
+    y = summary["results"]["yield"]
+    block = classify_case(cdir, y is not None, y["index"] if y else None, **thresholds)
     block["wall_time_s"] = lt[0] if lt else None
     block["ranks"] = lt[1] if lt else None
     block["case"] = read_json(cdir / "case.json")
-    _check_breakage_stop(cdir, block)
     summary["sweep"] = block
     summary = json_safe(summary)
     write_json_atomic(summary, cdir / "summary.json")
     return summary
-
-
-def _check_breakage_stop(cdir, block):
-    """A shear run with -var breakage_stop D may have ended its window once D_Z > D: its class holds for a
-    dz_threshold <= D only (above D the rest of the window could have mattered)."""
-    stop = float(((block.get("case") or {}).get("variables") or {}).get("breakage_stop", 0))
-    dz_threshold = block["thresholds"]["dz_threshold"]
-    if stop > 0 and dz_threshold > stop and block["dz_per_column"] > stop:
-        raise ValueError(f"{cdir}: its shear may have been ended by breakage_stop {stop:g} (contact ends changed per "
-                         f"column {block['dz_per_column']:.4g}); it cannot be classified with dz_threshold "
-                         f"{dz_threshold:g} > {stop:g}: run it again with breakage_stop 0 or >= {dz_threshold:g}")
 
 
 def summary_is_current(case_dir):
@@ -49,7 +40,7 @@ def summary_is_current(case_dir):
         return False
     try:
         summary = json.loads(s.read_text())
-        return summary.get("analysis_digest") == source_digest() and "zbar_trace" in summary.get("sweep", {})
+        return summary.get("analysis_digest") == source_digest() and "defect_counts" in summary.get("sweep", {})
     except (OSError, ValueError, AttributeError):
         return False
 
@@ -63,7 +54,10 @@ def ensure_summary(case_dir, **thresholds):
 
 CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate", "yield_rate", "sigma_xy_star_over_E",
                "sigma_yy_star_over_E", "ratio", "gamma_star", "sigma_xy_max_over_E", "Zbar_start", "Zbar_at_0.13", "Zbar_end",
-               "gamma_end", "dZbar_max", "dZ_per_column", "psi6_drop_per_column", "psi6_relaxed", "psi6_end", "class", "wall_time_s", "ranks",
+               "gamma_end", "class", "class_strain", "n_dislocations", "excess", "excess_max", "first_excess_strain",
+               "n_point", "n_disordered", "disordered_sites", "max_rows_from_glide_plane", "glide_ratio",
+               "window_ratio_std", "stick_fraction", "multi_hop_fraction", "class_dz_psi6", "dZbar_max", "dZ_per_column",
+               "psi6_drop_per_column", "psi6_relaxed", "psi6_end", "wall_time_s", "ranks",
                "relax_steps", "shear_steps", "drop_over_E", "drop_over_noise", "earlier_drop_over_threshold",
                "sigma_xy_star_drop1pct",
                "sigma_xy_star_drop5pct")
@@ -120,6 +114,12 @@ def case_row(case_dir, **thresholds):
         "dZ_per_column": sw.get("dz_per_column"), "psi6_drop_per_column": sw.get("psi6_drop_per_column"),
         "psi6_relaxed": (sw.get("psi6_relaxed") or {}).get("local"), "psi6_end": (sw.get("psi6_end") or {}).get("local"),
         "class": sw.get("class"), "wall_time_s": sw.get("wall_time_s"), "ranks": sw.get("ranks"),
+        **{k: sw.get(k) for k in ("class_strain", "n_dislocations", "excess", "excess_max", "first_excess_strain",
+                                  "n_point", "n_disordered", "disordered_sites", "max_rows_from_glide_plane",
+                                  "class_dz_psi6")},
+        **{col: (sw.get("kinematics") or {}).get(key) for col, key in
+           (("glide_ratio", "ratio"), ("window_ratio_std", "window_ratio_std"), ("stick_fraction", "stick_fraction"),
+            ("multi_hop_fraction", "multi_hop_fraction"))},
         "relax_steps": done.get("relax_steps"), "shear_steps": done.get("shear_steps"),
     }
     second = Path(case_dir) / PASS2_DIR
@@ -137,6 +137,13 @@ def case_row(case_dir, **thresholds):
     return row
 
 
+def _try_summary(cdir):
+    try:
+        summarize_case(cdir)
+    except Exception:   # noqa: BLE001 - raised again, in order, by the caller's own call
+        pass
+
+
 def _fmt_cell(v):
     if v is None:
         return ""
@@ -149,10 +156,15 @@ def aggregate(out, csv_path=None, **thresholds):
     """results.csv of every finished case under out (one row each, none for unfinished ones), written
     atomically. Returns (path, rows)."""
     out = Path(out)
-    rows = []
-    for cdir in case_dirs(out):
-        if is_finished(cdir):
-            rows.append(case_row(cdir, **thresholds))
+    finished = [cdir for cdir in case_dirs(out) if is_finished(cdir)]
+    stale = [c for c in finished + [c / PASS2_DIR for c in finished if is_finished(c / PASS2_DIR)]
+             if not summary_is_current(c)]
+    if len(stale) > 1 and not thresholds:
+        # the summaries (seconds each: the defect counts of every frame) in one process per core; one that
+        # fails here fails again, with its message, in case_row below
+        with ProcessPoolExecutor(max_workers=min(len(stale), os.cpu_count() or 1)) as pool:
+            list(pool.map(_try_summary, stale))
+    rows = [case_row(cdir, **thresholds) for cdir in finished]
     rows.sort(key=lambda r: (r["dislocation"] != "yes", r["alpha"] or 0, r["mu"] or 0, r["case"]))
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")

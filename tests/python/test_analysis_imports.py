@@ -13,7 +13,8 @@ PKG = ROOT / "analysis"
 # the layers, lowest first; a module may import from its own layer and the layers below it
 LAYERS = {
     "readers": ("atom_types", "files", "series", "dump", "lammps_log", "lammps_run", "force_law", "generator"),
-    "measures": ("core", "hexatic", "yield_point", "elastic_departure", "coordination", "classify", "glide"),
+    "measures": ("core", "hexatic", "defects", "defect_trace", "yield_point", "elastic_departure", "coordination",
+                 "glide", "classify"),
     "results": ("case_summary", "sweep.presets", "sweep.cases", "sweep.launch", "sweep.results", "sweep.runner",
                 "sweep.second_pass", "sweep.muc", "claims", "rate_study", "glide_study", "window_study", "grid_tables"),
     "figures": ("plots", "sweep_figures", "discs", "figures_paper", "animate"),

@@ -117,7 +117,7 @@ def test_glide_study_table_from_case_dirs(tmp_path):
         (d / "done.json").write_text(json.dumps({"status": "complete"}))
         summary = {"analysis_digest": source_digest(), "parameters": {"Nx": NX, "Ny": NY, "alpha": 0.93, "d": 1e-3, "mu": 0.1, "rate": 0.07},
                    "results": {"yield": {"index": 25, "gamma": float(g[25])}},
-                   "sweep": {"class": cls, "zbar_trace": []}}
+                   "sweep": {"class": cls, "zbar_trace": [], "defect_counts": {}}}
         (d / "summary.json").write_text(json.dumps(summary))
         os.utime(d / "summary.json", (2e9, 2e9))          # newer than done.json: current
     case("a0.93_mu0.1", "glide", [1] * 40)

@@ -12,14 +12,18 @@ def row(alpha, mu, cls="glide", sxy=1e-3, dislocation="yes", **kw):
 
 
 def test_pivot():
-    rows = [row(0.93, 0.1), row(0.97, 0.1, cls="breakage", dZ_per_column=1.5), row(0.93, 0.0, cls="no-yield", sxy=None),
+    rows = [row(0.93, 0.1, excess_max=0.0, glide_ratio=1.006, class_dz_psi6="breakage"),
+            row(0.97, 0.1, cls="breakage", dZ_per_column=1.5, excess_max=5.0, glide_ratio=0.11,
+                class_dz_psi6="breakage"),
+            row(0.93, 0.0, cls="no-yield", sxy=None),
             row(0.93, 0.116667, cls="breakage"), row(0.93, 0.1, dislocation="no", cls="breakage")]
     grid = grid_rows(rows, alphas=(0.93, 0.97), mus=(0.0, 0.1))
     assert set(grid) == {(0.93, 0.1), (0.97, 0.1), (0.93, 0.0)}
     text = grid_tables(rows, alphas=(0.93, 0.97), mus=(0.0, 0.1))
     assert "| μ | α = 0.93 | α = 0.97 |" in text
-    assert "| 0.1 | G 0.04 | B 1.50 |" in text
-    assert "| 0 | N 0.04 |  |" in text
+    assert "| 0.1 | G 0 / 1.01 (was B) | B 5 / 0.11 |" in text
+    assert "| 0 | N – / – |  |" in text
+    assert "| 0.1 | 0.04 | 1.5 |" in text
     assert "| 0 | (0.002) |  |" in text           # no first drop: the largest sigma_xy
     assert "| 0.1 | 61 / 60000 | 61 / 60000 |" in text
     assert "1e-06 / 3e+02" in text

@@ -1,0 +1,42 @@
+"""The defect classifier (analysis.classify): breakage where the shear made a defect beyond the relaxed
+crystal's, at the frame nearest the reference strain; glide where the one dislocation is alone and the stress
+dropped; no-yield otherwise; a shear that ended early is read at its last frame."""
+import pytest
+
+from analysis.classify import GLIDE_RATIO_TOL, REFERENCE_STRAIN, classify_excess, defect_class
+from analysis.defect_trace import truncated
+
+
+def counts(excess, n_disl=None, step=0.005):
+    n = len(excess)
+    n_disl = n_disl or [1 + e for e in excess]
+    return {"gamma": [k * step for k in range(n)], "n_dislocations": n_disl, "n_point": [0] * n,
+            "n_disordered": [0] * n, "disordered_sites": [0] * n, "defect_sites": [3] * n,
+            "max_rows_from_glide_plane": [0.3] * n, "excess": list(excess)}
+
+
+def test_excess_and_ratio_rule():
+    assert classify_excess(0, True) == "glide" and classify_excess(0, True, ratio=1.006) == "glide"
+    assert classify_excess(0, False) == "no-yield"
+    assert classify_excess(1, True) == "breakage" and classify_excess(1, False) == "breakage"
+    # the one dislocation does not carry the strain: a dipole came and went between two frames
+    assert classify_excess(0, True, ratio=1.0 - GLIDE_RATIO_TOL - 0.01) == "breakage"
+    assert classify_excess(0, True, ratio=1.0 - GLIDE_RATIO_TOL + 0.01) == "glide"
+    assert classify_excess(0, False, ratio=0.0) == "no-yield"      # no first drop: no glide to measure
+
+
+def test_read_up_to_the_reference_strain():
+    c = counts([0] * 20 + [2] * 5 + [0] * 6)          # defects made at 0.1, gone again by 0.125
+    assert REFERENCE_STRAIN == 0.13
+    block = defect_class(c, True)
+    assert block["class"] == "breakage" and block["class_strain"] == pytest.approx(0.13)
+    assert block["excess"] == 0 and block["excess_max"] == 2 and block["first_excess_strain"] == pytest.approx(0.1)
+    assert defect_class(c, True, at=0.095)["class"] == "glide"
+
+
+def test_a_short_shear_is_read_at_its_end():
+    c = truncated(counts([0] * 10 + [3] * 21), 0.048)    # defects from the frame at 0.05 on
+    block = defect_class(c, True)
+    assert block["class_strain"] == pytest.approx(0.045) and block["class"] == "glide"
+    assert defect_class(truncated(counts([0] * 10 + [3] * 21), 0.05), True)["class"] == "breakage"
+    assert defect_class(truncated(counts([0, 0]), -1.0), True)["class"] is None
