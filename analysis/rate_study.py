@@ -19,7 +19,7 @@ crystal of the fast case at --fast up to kappa times the fast case's first-drop 
 its own first drop; its yield is compared with the plain --slow case's.
 
 At mu < 0.03 (STRAIN_CAP) a case stops post_yield 5e-4 after the first drop, capped at its strain; at
-mu >= 0.03 it shears CLASSIFY_WINDOW past the first drop (the paper preset's window), so that its class is
+mu >= 0.03 it shears to the classifier's reference strain (the presets' CLASS_SHEAR), so that its class is
 measured too. Errors are against the paper's rate where the block has it, else against its slowest rate.
 
 Case names: a<alpha>_mu<mu>_r<rate>[_jump]. Cases run through analysis.sweep's partition runner, so an
@@ -34,7 +34,7 @@ from .classify import classify_case
 from .glide import peierls_strain
 from .series import read_series, wall_mean
 from .sweep.cases import read_done
-from .sweep.presets import CLASSIFY_WINDOW, DECK_FAST, fmt_num
+from .sweep.presets import CLASS_SHEAR, DECK_FAST, fmt_num
 from .sweep.runner import run_cases
 from .sweep.second_pass import stepped_pass
 from .yield_point import find_yield, yield_rule_of_case
@@ -56,11 +56,11 @@ RULE = dict(shear_stop="yield", yield_drop="0.002", yield_floor="1e-7", yield_af
 
 
 def shear_limits(mu):
-    """post_yield and strain cap of a case: small mu (STRAIN_CAP) stops soon after its first drop; mu >= 0.03
-    shears the classifier's window past it, capped at the fast deck's 0.15."""
+    """Where a case's shear stops: small mu (STRAIN_CAP) soon after its first drop; mu >= 0.03 at the
+    classifier's reference strain."""
     if mu in STRAIN_CAP:
         return dict(post_yield="5e-4", strain=fmt_num(STRAIN_CAP[mu]))
-    return dict(post_yield=fmt_num(CLASSIFY_WINDOW), strain="0.15")
+    return {k: fmt_num(v) if not isinstance(v, str) else v for k, v in CLASS_SHEAR.items()}
 
 
 def case_name(alpha, mu, rate, jump=False):

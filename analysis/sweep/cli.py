@@ -150,15 +150,7 @@ def cmd_study(args):
 
 
 def cmd_aggregate(args):
-    th = {}
-    if args.dz_threshold is not None:
-        th["dz_threshold"] = args.dz_threshold
-    if args.psi6_threshold is not None:
-        th["psi6_threshold"] = args.psi6_threshold
-    try:
-        path, rows = aggregate(args.out, args.csv, **th)
-    except ValueError as exc:    # a threshold that a case's own stop rule makes unanswerable (results.py)
-        raise SystemExit(f"analysis.sweep aggregate: {exc}")
+    path, rows = aggregate(args.out, args.csv)
     print(path)
     return 0
 
@@ -252,8 +244,6 @@ def main(argv=None):
     p = sub.add_parser("aggregate", help="write results.csv from the finished cases")
     common(p, with_run=False)
     p.add_argument("--csv", default=None, help="output file (default OUT/results.csv)")
-    p.add_argument("--dz-threshold", type=float, default=None)
-    p.add_argument("--psi6-threshold", type=float, default=None)
     p.set_defaults(func=cmd_aggregate)
 
     p = sub.add_parser("figures", help="Figs. 2b, 3a-b, 4a-c, mu_c(alpha) as PNG")

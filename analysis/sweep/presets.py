@@ -2,7 +2,7 @@
 of a grid ({'name', 'dir', 'deck', 'preset', 'variables'}) that the rest of analysis.sweep passes around."""
 from pathlib import Path
 
-from ..classify import CLASSIFIER_DEFAULTS
+from ..classify import REFERENCE_STRAIN
 from ..lammps_run import ROOT
 
 DECK_MAIN = ROOT / "inputs" / "in.dislocation.lmp"
@@ -25,9 +25,11 @@ CROSSOVER_RATE = 3e-3
 SMALL_MU_REGIMES = ((3e-3, SMALL_MU_RATE, 0.006), (0.01, CROSSOVER_RATE, 0.02))
 # post_yield there: 4 Peierls periods (1.26e-4 each at the paper's size)
 SMALL_MU_POST_YIELD = 5e-4
-# strain sheared after the first drop at mu >= 0.03, for the glide/breakage classifier: 0.03 gives the class
-# of 0.05 on all 75 finished paper-size cases, 0.02 changes two near mu_c (analysis.window_study, docs/accuracy-vs-cost.md)
-CLASSIFY_WINDOW = 0.03
+# mu >= 0.03 shears to the classifier's reference strain (the paper's gamma ~ 0.13): a window of 0.03 after the
+# first drop gave another class on 2 of the 75 paper-size grid and bisection cases, 0.05 on 1
+# (analysis.window_study, docs/reproduction.md); the small-mu regimes' short shears give the reference class
+# on all 25 grid cases there (no defect made in any frame up to 0.13)
+CLASS_SHEAR = dict(shear_stop="strain", strain=REFERENCE_STRAIN)
 # the 'paper-stepped' preset at mu >= 0.03 (docs/accuracy-vs-cost.md 5.12): pass 1 at 5x the fast deck's rate
 # (class and fast first drop), a glide case's pass 2 rate-stepped to 0.02/s from kappa times the fast first-drop
 # strain (the slow first drops came at >= 0.79 of the fast one in the rate ladder, section 5.7)
@@ -84,9 +86,6 @@ STEPPED_SMALL_MU_REGIMES = ((3e-3, SMALL_MU_RATE, STEPPED_NO_YIELD_CAP),) + SMAL
 # another state (5.5).
 STEPPED_RELAX_DAMP = 250.0
 STEPPED_RELAX_DAMP_FROM = 5000
-# pass 1's window ends once the classifier's breakage test holds (the deck's breakage_stop): the class cannot
-# change after that, and pass 2 needs only pass 1's first drop (docs/accuracy-vs-cost.md 5.15)
-STEPPED_BREAKAGE_STOP = CLASSIFIER_DEFAULTS["dz_threshold"]
 
 
 # ---- presets ------------------------------------------------------------------------------------------
@@ -94,8 +93,8 @@ STEPPED_BREAKAGE_STOP = CLASSIFIER_DEFAULTS["dz_threshold"]
 def small_mu_regimes(table, post_yield, **variables):
     """A preset's 'regimes' from a (mu_max, rate, cap) table: per regime its rate and strain cap, post_yield
     past the first drop, snapshots at the ends only, rare checkpoints, and the given variables."""
-    return tuple((mu_max, dict(rate=rate, post_yield=post_yield, strain=cap, snap_strain=1, restart_every=100000,
-                               **variables))
+    return tuple((mu_max, dict(rate=rate, shear_stop="yield", post_yield=post_yield, strain=cap, snap_strain=1,
+                               restart_every=100000, **variables))
                  for mu_max, rate, cap in table)
 
 
@@ -126,32 +125,28 @@ PRESETS = {
         alphas=(0.93,), mus=(0.03, 0.1),
         about="'tiny' in two passes: 0.5/s, a glide case's first drop again at 0.1/s; seconds per case",
     ),
-    # the full grid in about an hour on 2 cores (docs/sweeps.md: cost model). Built on inputs/in.fast.lmp
-    # (the recommended fast protocol, docs/accuracy-vs-cost.md) when it exists: its timestep, model (pair
-    # granular/hmt), relaxation until converged, stop rule (shear_stop yield) and strain cap are kept;
-    # changed, for reasons given in docs/sweeps.md:
+    # the full grid at a reduced size (docs/sweeps.md: cost model). Built on inputs/in.fast.lmp (the
+    # recommended fast protocol, docs/accuracy-vs-cost.md) when it exists: its timestep, model (pair
+    # granular/hmt) and relaxation until converged are kept; changed, for reasons given in docs/sweeps.md:
     #   rate 0.1 (the fast protocol's v_core = 0.52 m/s rule would give 0.16 at this size): the gliding core
     #     moves at v_d = Nx*rate*H = 0.33 m/s, ~2 % of the sound speed, because the glide/breakage
     #     classification happens while the core moves; sigma*_xy is within 0.05 % of its rate -> 0 value;
-    #   post_yield 0.05: a window after the first drop in which the core crosses the periodic box ~1.8 times,
-    #     for the glide/breakage classifier;
+    #   the shear to the classifier's reference strain (CLASS_SHEAR);
     #   out_every 225 (d(gamma) = 2e-4, the accuracy study's sampling) and snap_strain 0.01 (snapshots for
     #     psi6 and the Zbar recount).
     "reduced": dict(
         deck=_fast_deck_or_main,
         variables=dict(Nx=100, Ny=40, rate=0.1, relax_stop="converged", relax_steps=100000, relax_min=5000,
-                       post_yield=0.05, out_every=225, snap_strain=0.01, restart_every=20000),
-        fallback=dict(shear_stop="yield", strain=0.15),
+                       **CLASS_SHEAR, out_every=225, snap_strain=0.01, restart_every=20000),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         about="Nx=100, Ny=40 (4020 particles), the fast protocol (inputs/in.fast.lmp, pair granular/hmt) at "
-              "rate 0.1/s, relaxation until converged (<= 1e5 steps), shear until 0.05 past the first drop "
-              "(capped at 0.15)",
+              f"rate 0.1/s, relaxation until converged (<= 1e5 steps), shear to strain {REFERENCE_STRAIN}",
     ),
     # the paper's study at the paper's size (issue #11, docs/reproduction.md): inputs/in.fast.lmp (pair
     # granular/hmt, relaxation until converged, smooth shear start, Peierls-resolved sampling, first-drop stop
     # rule), with the rate per regime (docs/reproduction.md, "Rate convergence"):
-    #   mu >= 0.03: the fast deck's rate (dislocation speed 0.52 m/s, 0.0706/s), CLASSIFY_WINDOW strain after
-    #     the first drop for the glide/breakage classifier, snapshots every 0.01;
+    #   mu >= 0.03: the fast deck's rate (dislocation speed 0.52 m/s, 0.0706/s), to the classifier's reference
+    #     strain (CLASS_SHEAR), snapshots every 0.01;
     #   mu <= 0.01 (the Peierls and crossover regime): SMALL_MU_RATE (CROSSOVER_RATE at mu = 0.01), 4 Peierls
     #     periods after the first drop, capped at strain 0.006 (mu <= 3e-3: first drops by 0.0018) and 0.02
     #     (mu = 0.01: by 0.0055); at alpha = 0.99 there is none above the floor at mu <= 3e-3, and the cap
@@ -159,17 +154,18 @@ PRESETS = {
     # Control crystals (no dislocation, no Peierls regime) always use the fast rate.
     "paper": dict(
         deck=lambda: DECK_FAST,
-        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, post_yield=CLASSIFY_WINDOW,
+        variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, **CLASS_SHEAR,
                        snap_strain=0.01, restart_every=20000),
         regimes=small_mu_regimes(SMALL_MU_REGIMES, SMALL_MU_POST_YIELD),
         alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS,
         # `analysis.sweep study`: control crystals (no dislocation) and mu_c bisected to +-0.01 (issue #11)
         study=dict(control_alphas=(0.93, 0.99), control_mus=(0.0, 0.1), muc_tol=0.02),
         about="Nx=150, Ny=60 (9030 particles), the fast protocol (inputs/in.fast.lmp) with the rate set per "
-              f"regime (mu <= 3e-3: {SMALL_MU_RATE}/s, mu = 0.01: {CROSSOVER_RATE}/s), shear until after the first drop",
+              f"regime (mu <= 3e-3: {SMALL_MU_RATE}/s, mu = 0.01: {CROSSOVER_RATE}/s, shear until after the first "
+              f"drop; mu >= 0.03: to strain {REFERENCE_STRAIN})",
     ),
     # the 'paper' study in two passes at mu >= 0.03 (analysis.sweep.second_pass): pass 1 at STEPPED_FAST_RATE
-    # with the classifier's window and a checkpoint every 1000 steps; the first drop is then measured again
+    # to the classifier's reference strain with a checkpoint every 1000 steps; the first drop is then measured again
     # from a checkpoint of pass 1 (rate stepping): a glide case's at STEPPED_SLOW_RATE, a breakage case's at
     # STEPPED_BREAKAGE_RATE. The relaxation is damped from STEPPED_RELAX_DAMP_FROM steps on and stops at
     # STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
@@ -179,12 +175,11 @@ PRESETS = {
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=STEPPED_RELAX_TOL_KE,
-                       rate=STEPPED_FAST_RATE, peierls_samples=STEPPED_FAST_SAMPLES, post_yield=CLASSIFY_WINDOW,
-                       breakage_stop=STEPPED_BREAKAGE_STOP, snap_strain=0.01, restart_every=1000,
+                       rate=STEPPED_FAST_RATE, peierls_samples=STEPPED_FAST_SAMPLES, **CLASS_SHEAR,
+                       snap_strain=0.01, restart_every=1000,
                        relax_damp=STEPPED_RELAX_DAMP, relax_damp_from=STEPPED_RELAX_DAMP_FROM),
         regimes=small_mu_regimes(STEPPED_SMALL_MU_REGIMES, STEPPED_POST_YIELD, relax_tol_ke=DECK_RELAX_TOL_KE,
-                                 relax_damp=0, relax_damp_from=0, peierls_samples=FAST_DECK_SAMPLES,
-                                 breakage_stop=0),
+                                 relax_damp=0, relax_damp_from=0, peierls_samples=FAST_DECK_SAMPLES),
         second_pass=dict(classes={"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA),
                                   "breakage": dict(rate=STEPPED_BREAKAGE_RATE, kappa=STEPPED_BREAKAGE_KAPPA,
                                                    kappa_max=STEPPED_BREAKAGE_KAPPA_MAX,
@@ -213,15 +208,9 @@ PRESETS = {
 
 def preset_variables(preset):
     """(deck, variables) of a preset. The variables are passed to every case and win over the deck's own
-    index defaults; a preset's 'fallback' variables are added only when its deck is the main deck (the
-    fast deck sets those itself)."""
+    index defaults."""
     p = PRESETS[preset]
-    deck = p["deck"]()
-    variables = dict(p["variables"])
-    if deck == DECK_MAIN:
-        for k, v in p.get("fallback", {}).items():
-            variables.setdefault(k, v)
-    return deck, variables
+    return p["deck"](), dict(p["variables"])
 
 
 

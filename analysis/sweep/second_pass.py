@@ -37,7 +37,7 @@ def stepped_pass(fast_rate, gamma_fast, slow, kappa, restart_file, resume="relax
     pass's relaxed crystal (restart_file = its relaxed.restart); 'yes': from a checkpoint of the fast shear
     itself, before the turn."""
     return dict(rate=fmt_num(slow), approach_rate=f"{float(fast_rate):.6g}", approach_settle=fmt_num(settle),
-                approach_strain=f"{kappa * gamma_fast:.6g}", post_yield=str(post_yield),
+                approach_strain=f"{kappa * gamma_fast:.6g}", shear_stop="yield", post_yield=str(post_yield),
                 strain=f"{gamma_fast + 0.01:.6g}", resume=resume, restart_file=str(restart_file))
 
 

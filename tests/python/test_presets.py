@@ -1,20 +1,24 @@
 """The 'paper' preset's regimes: the paper's rate where the Peierls barrier sets the first drop (mu <= 3e-3),
-3e-3 1/s in the crossover (mu = 0.01), the fast deck's own rate elsewhere and for the control crystals, and
-overrides above all."""
-from analysis.sweep.presets import CLASSIFY_WINDOW, CROSSOVER_RATE, SMALL_MU_RATE, grid_cases, make_case
+3e-3 1/s in the crossover (mu = 0.01), each stopped soon after its first drop; the fast deck's own rate
+elsewhere and for the control crystals, sheared to the classifier's reference strain; and overrides above
+all."""
+from analysis.classify import REFERENCE_STRAIN
+from analysis.sweep.presets import CROSSOVER_RATE, SMALL_MU_RATE, grid_cases, make_case
 
 
 def test_small_mu_cases_run_at_the_paper_rate(tmp_path):
     cases = {c["name"]: c["variables"] for c in grid_cases(tmp_path, "paper")}
     assert len(cases) == 65
-    assert (SMALL_MU_RATE, CROSSOVER_RATE, CLASSIFY_WINDOW) == (1e-3, 3e-3, 0.03)
+    assert (SMALL_MU_RATE, CROSSOVER_RATE, REFERENCE_STRAIN) == (1e-3, 3e-3, 0.13)
     for name, v in cases.items():
         mu = float(v["mu"])
         if mu <= 0.01:
             assert v["rate"] == ("0.003" if mu == 0.01 else "0.001"), name
-            assert v["post_yield"] == "0.0005" and v["strain"] == ("0.02" if mu == 0.01 else "0.006"), name
+            assert v["shear_stop"] == "yield" and v["post_yield"] == "0.0005", name
+            assert v["strain"] == ("0.02" if mu == 0.01 else "0.006"), name
         else:
-            assert "rate" not in v and v["post_yield"] == "0.03", name   # in.fast.lmp's v_core rate
+            assert "rate" not in v, name                       # in.fast.lmp's v_core rate
+            assert v["shear_stop"] == "strain" and v["strain"] == "0.13", name
         assert v["Nx"] == "150" and v["Ny"] == "60"
 
 

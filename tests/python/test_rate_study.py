@@ -8,7 +8,7 @@ import pytest
 from analysis.rate_study import (STRAIN_CAP, case_name, stepping_cases, stepping_name, stepping_table,
                                  study_cases)
 from analysis.series import COLUMNS, OPTIONAL_COLUMNS
-from analysis.sweep.presets import CLASSIFY_WINDOW
+from analysis.classify import REFERENCE_STRAIN
 
 DT = 8.9e-6
 
@@ -36,7 +36,7 @@ def test_study_cases_relax_at_the_fastest_rate_and_set_the_limits_per_mu(tmp_pat
     small = {c["name"]: c["variables"] for c in first + rest if "_mu0_" in c["name"] and "jump" not in c["name"]}
     large = {c["name"]: c["variables"] for c in first + rest if "_mu0.1_" in c["name"]}
     assert all(v["post_yield"] == "5e-4" and float(v["strain"]) == STRAIN_CAP[0.0] for v in small.values())
-    assert all(float(v["post_yield"]) == CLASSIFY_WINDOW and v["strain"] == "0.15" for v in large.values())
+    assert all(v["shear_stop"] == "strain" and float(v["strain"]) == REFERENCE_STRAIN for v in large.values())
     assert all(v["yield_after"] == "0.5" for v in {**small, **large}.values())     # Peierls periods
     relaxed = tmp_path.resolve() / case_name(0.93, 0.1, 0.353) / "relaxed.restart"
     for name, v in large.items():

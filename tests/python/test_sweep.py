@@ -91,6 +91,9 @@ def test_figures_from_tiny(tiny):
     # fig4_yield.png needs a case with a first drop, which the tiny preset need not have
     assert {"fig2b_zbar.png", "fig3_alpha0.93.png", "muc_vs_alpha.png"} <= {p.name for p in pngs}
     import matplotlib.image as mpimg
+    # mu_c(alpha) draws a bracket only where the grid has a breakage case: the 12 x 8 crystal may make no
+    # defect at mu = 0.3 (analysis.classify)
+    broken = any(r["class"] == "breakage" for r in read_csv(out / "results.csv"))
     for p in pngs:
         assert p.read_bytes()[:8] == PNG_MAGIC
         img = mpimg.imread(p)
@@ -100,6 +103,8 @@ def test_figures_from_tiny(tiny):
         # drawn content beyond white background and axes: some pixels are coloured (not grey); fig4 and
         # no_yield.png may hold only the one or two cases that have (or lack) a first drop
         coloured = np.mean(np.ptp(rgb, axis=-1) > 0.2)
+        if p.name == "muc_vs_alpha.png" and not broken:
+            continue
         assert coloured > (1e-3 if p.name in ("fig2b_zbar.png", "fig3_alpha0.93.png", "muc_vs_alpha.png") else 1e-4), p
 
 
