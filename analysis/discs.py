@@ -3,6 +3,7 @@
     discs = DiscArtist(ax, frame)          # one EllipseCollection in data units (mm), periodic images at the
     discs.update(next_frame)               # x edges; update() moves and recolours the same artist
     marker = CoreMarker(ax); marker.update(find_core(frame))
+    draw_defects(ax, find_defects(frame))  # every dislocation, point defect and disordered cluster
 
 Colours: bulk particles with 6 contacts yellow, fewer red, more blue; wall particles (types 2, 3; the dump's
 coordination of walls is 0 because compute coord/mean reports only its group) grey. Lengths are drawn in mm
@@ -132,3 +133,28 @@ class CoreMarker:
             lift = 0.5 * np.sqrt(3.0) / 2.0 * core.spacing + 0.5 * core.spacing    # row centre + a radius
             self.text.set_position((core.x * MM, (core.y + lift) * MM))
             self.text.set_visible(True)
+
+
+def draw_defects(ax, defects, fontsize=12, zorder=6):
+    """The defects of analysis.defects.find_defects on an axis (mm): ⊥ at each dislocation of the relaxed
+    bicrystal's sign (Burgers vector along -x: the upper crystal's extra half-row, paper Fig. 1), upside down
+    (⊤) for the opposite sign; a black circle around each point defect; a dashed black rectangle around each
+    disordered cluster. Returns the artists."""
+    from matplotlib.patches import Circle, Rectangle
+    a, h = defects.spacing, np.sqrt(3.0) / 2.0 * defects.spacing
+    halo = [pe.withStroke(linewidth=3, foreground="w")]
+    artists = []
+    for d in defects.defects:
+        if d.kind == "dislocation":
+            # b along x in lattice units: n1 + n2/2 (a2 has x component a/2)
+            symbol = r"$\perp$" if d.burgers[0] + 0.5 * d.burgers[1] <= 0 else r"$\top$"
+            artists.append(ax.text(d.x * MM, d.y * MM, symbol, fontsize=fontsize, color="k", ha="center",
+                                   va="center", zorder=zorder, path_effects=halo))
+        elif d.kind == "point":
+            artists.append(ax.add_patch(Circle((d.x * MM, d.y * MM), 1.5 * a * MM, fill=False, ec="k", lw=0.8,
+                                               zorder=zorder)))
+        else:
+            w, hh = (d.extent_x + 2.0) * a * MM, (d.extent_y + 2.0) * h * MM
+            artists.append(ax.add_patch(Rectangle((d.x * MM - w / 2, d.y * MM - hh / 2), w, hh, fill=False,
+                                                  ec="k", ls="--", lw=0.8, zorder=zorder)))
+    return artists

@@ -30,7 +30,8 @@ from matplotlib.patches import Patch  # noqa: E402
 
 from .lammps_log import deck_parameters  # noqa: E402
 from .core import find_core  # noqa: E402
-from .discs import COLOURS, MM, CoreMarker, DiscArtist  # noqa: E402
+from .defects import find_defects  # noqa: E402
+from .discs import COLOURS, MM, DiscArtist, draw_defects  # noqa: E402
 from .dump import frame_steps, iter_dump_steps, last_frame  # noqa: E402
 from .series import gamma_at_step, read_series, wall_mean  # noqa: E402
 
@@ -147,14 +148,18 @@ def _legend_handles(core_label=True):
          Patch(fc=COLOURS["fewer"], ec="k", lw=0.4, label="< 6 contacts"),
          Patch(fc=COLOURS["wall"], ec="k", lw=0.4, label="wall particles")]
     if core_label:
-        h.append(Line2D([], [], ls="none", marker=r"$\perp$", ms=12, color="k", label="dislocation core"))
+        h.append(Line2D([], [], ls="none", marker=r"$\perp$", ms=12, color="k", label="dislocation (Delaunay)"))
+        h.append(Line2D([], [], ls="none", marker="o", mfc="none", mec="k", ms=8, label="point defect"))
+        h.append(Patch(fc="none", ec="k", ls="--", lw=0.8, label="disordered cluster"))
     return h
 
 
 def _panel(ax, frame, title, window=None, edge_width=0.2, fontsize=12):
+    """Discs coloured by contacts, and the defects of analysis.defects drawn on them (⊥ per dislocation);
+    returns the contact-based core (analysis.core) that the zoom centres on."""
     DiscArtist(ax, frame, edge_width=edge_width)
     core = find_core(frame) if "c_coord" in frame["columns"] else None
-    CoreMarker(ax, fontsize=fontsize).update(core)
+    draw_defects(ax, find_defects(frame), fontsize=fontsize)
     _window(ax, core, frame, window)
     ax.set_title(title, fontsize=8)
     ax.tick_params(labelsize=7)
