@@ -1,10 +1,6 @@
 """The paper's claims measured on a sweep's results.csv (docs/reproduction.md).
 
-    /usr/bin/python3 -m analysis.claims runs/paper/results.csv [--muc-dir runs/paper] [--classes REF.csv]
-
---classes takes every case's class from another results.csv, by case name (the reference classes of the
-defect classifier at gamma ~ 0.13, docs/reproduction.md), and leaves out the cases it does not hold: the
-stresses stay those of the first file.
+    /usr/bin/python3 -m analysis.claims runs/paper/results.csv [--muc-dir runs/paper]
 
 Prints, per claim, the numbers a verdict rests on (markdown):
   1  mu_c(alpha) from the bisections (muc_a*.json) or the grid's brackets
@@ -74,12 +70,6 @@ def linear_fits(rows, mucs):
     return fits
 
 
-def with_classes(rows, reference):
-    """rows with each class replaced by the reference rows' class of the same case; cases without one dropped."""
-    ref = {r["case"]: r["class"] for r in reference}
-    return [dict(r, **{"class": ref[r["case"]]}) for r in rows if r["case"] in ref]
-
-
 def report(rows, muc_dir=None):
     lines = []
     mucs = muc_table(rows, muc_dir)
@@ -119,12 +109,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="python3 -m analysis.claims", description=__doc__.split("\n\n")[0])
     ap.add_argument("csv")
     ap.add_argument("--muc-dir")
-    ap.add_argument("--classes", help="results.csv whose classes replace those of CSV (cases it lacks are left out)")
     args = ap.parse_args(argv)
-    rows = read_results(args.csv)
-    if args.classes:
-        rows = with_classes(rows, read_results(args.classes))
-    print(report(rows, args.muc_dir))
+    print(report(read_results(args.csv), args.muc_dir))
     return 0
 
 

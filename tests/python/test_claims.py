@@ -1,7 +1,7 @@
 """analysis.claims: the regime fits and the monotonicity verdicts on rows with known answers."""
 import numpy as np
 
-from analysis.claims import linear_fits, monotonic, report, with_classes
+from analysis.claims import linear_fits, monotonic, report
 
 
 def rows():
@@ -36,11 +36,3 @@ def test_report_names_the_nonmonotonic_constant_regime():
     assert "constant regime" in text and "-> nonmonotonic in alpha" in text.splitlines()[1]
     assert "0.91: (0.1, 0.3]" not in text                     # grid bracket printed in its own format
     assert "grid (0.1, 0.3]" in text
-
-
-def test_classes_from_a_reference_grid():
-    ref = [dict(r, **{"class": "breakage" if r["mu"] >= 0.1 else "glide"}) for r in rows() if r["alpha"] != 0.99]
-    merged = with_classes(rows(), ref)
-    assert len(merged) == len(ref) and {r["alpha"] for r in merged} == {0.91, 0.95}
-    assert all(r["sigma_xy_star_over_E"] == o["sigma_xy_star_over_E"] for r, o in zip(merged, rows()))
-    assert linear_fits(merged, {})[0.91]["mu_range"] == (0.03, 0.05)   # mu = 0.1 now breaks
