@@ -79,3 +79,25 @@ def glide_measures(gamma, core_x, start, Nx, Ny, b, window_periods=WINDOW_PERIOD
                    sxy_swing_mean=float(np.mean(swings)) if swings else None,
                    sxy_swing_max=float(np.max(swings)) if swings else None)
     return out, None
+
+
+def glide_onset(gamma, core_x, Nx, Ny, b, window_periods=WINDOW_PERIODS, min_ratio=0.5):
+    """The strain from which the core glides for good: the start of the first window of window_periods
+    Peierls periods from which every later window (one period apart) has |v_d| / (N_x v_w) >= min_ratio;
+    None where the last window is slower than that (no sustained glide), or the track is shorter than a
+    window. The direction is that of the whole track's mean slope."""
+    g = np.asarray(gamma, float)
+    x = np.asarray(core_x, float)
+    ok = np.isfinite(g) & np.isfinite(x)
+    g, x = g[ok], x[ok]
+    gp = peierls_strain(Nx, Ny)
+    span = window_periods * gp
+    if len(g) < 2 or g[-1] - g[0] < span:
+        return None
+    starts = np.arange(g[0], g[-1] - span + 1e-15 * span, gp)
+    speed = (np.interp(starts + span, g, x) - np.interp(starts, g, x)) / span * gp / b
+    speed *= 1.0 if x[-1] >= x[0] else -1.0
+    slow = np.nonzero(speed < min_ratio)[0]
+    if len(slow) and slow[-1] == len(starts) - 1:
+        return None
+    return float(starts[slow[-1] + 1] if len(slow) else starts[0])

@@ -4,7 +4,9 @@
         [--plot FILE]
 
 Every finished case classified glide (summary.json's sweep block) whose shear.csv has the core_x column is
-measured by analysis.glide.glide_measures from its first drop to the end of the shear (core and wall sigma_xy/E). Prints a markdown
+measured by analysis.glide.glide_measures from its first drop to the end of the shear (core and wall sigma_xy/E),
+and analysis.glide.glide_onset gives where the core starts gliding for good (onset_gamma, and sigma_xy/E
+there, beside sigma*_xy and the largest sigma_xy/E of the shear). Prints a markdown
 table (alpha down, mu across: the ratio and, in brackets, its spread over windows of a few Peierls periods)
 and the cases left out with the reason; --csv writes one row per measured case; --plot draws, per measured
 case, the core's displacement in sites and the wall sigma_xy/E against the Peierls periods since the first drop.
@@ -18,12 +20,13 @@ from pathlib import Path
 import numpy as np
 
 from .files import write_text_atomic
-from .glide import WINDOW_PERIODS, glide_measures
+from .glide import WINDOW_PERIODS, glide_measures, glide_onset
 from .series import read_series, wall_mean
 from .sweep.cases import case_dirs, is_finished
 from .sweep.results import ensure_summary
 
-COLUMNS = ("case", "alpha", "mu", "Nx", "Ny", "rate", "gamma_star", "periods", "ratio", "window_ratio_std",
+COLUMNS = ("case", "alpha", "mu", "Nx", "Ny", "rate", "gamma_star", "sigma_xy_star", "onset_gamma", "onset_sxy",
+           "sigma_xy_max", "periods", "ratio", "window_ratio_std",
            "window_ratio_min", "window_ratio_max", "sites_per_period_mean", "sites_per_period_std",
            "stick_fraction", "multi_hop_fraction", "nan_fraction", "sxy_mean", "sxy_swing_mean", "sxy_swing_max")
 
@@ -46,7 +49,12 @@ def measure_case(case_dir):
     if m is None:
         return None, why
     row = dict(case=Path(case_dir).name, dir=str(case_dir), b=p["alpha"] * p["d"], alpha=p["alpha"], mu=float(p.get("mu", variables.get("mu"))),
-               Nx=p["Nx"], Ny=p["Ny"], rate=p.get("rate"), gamma_star=y["gamma"])
+               Nx=p["Nx"], Ny=p["Ny"], rate=p.get("rate"), gamma_star=y["gamma"], sigma_xy_star=y["sxy"])
+    # where the core starts gliding for good, against the first drop: the stress there and the largest
+    sxy = wall_mean(series)[0]
+    onset = glide_onset(series["gamma"], series["core_x"], p["Nx"], p["Ny"], p["alpha"] * p["d"])
+    row.update(onset_gamma=onset, sigma_xy_max=float(np.max(sxy)),
+               onset_sxy=None if onset is None else float(np.interp(onset, series["gamma"], sxy)))
     row.update({k: m.get(k) for k in COLUMNS if k in m})
     return row, None
 

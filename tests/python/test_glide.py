@@ -116,7 +116,7 @@ def test_glide_study_table_from_case_dirs(tmp_path):
         (d / "case.json").write_text(json.dumps({"variables": {"mu": "0.1"}}))
         (d / "done.json").write_text(json.dumps({"status": "complete"}))
         summary = {"analysis_digest": source_digest(), "parameters": {"Nx": NX, "Ny": NY, "alpha": 0.93, "d": 1e-3, "mu": 0.1, "rate": 0.07},
-                   "results": {"yield": {"index": 25, "gamma": float(g[25])}},
+                   "results": {"yield": {"index": 25, "gamma": float(g[25]), "sxy": 0.0}},
                    "sweep": {"class": cls, "zbar_trace": [], "defect_counts": {}}}
         (d / "summary.json").write_text(json.dumps(summary))
         os.utime(d / "summary.json", (2e9, 2e9))          # newer than done.json: current
@@ -132,3 +132,15 @@ def test_glide_study_table_from_case_dirs(tmp_path):
     assert float(rows[0]["stick_fraction"]) == 0.0
     with pytest.raises(SystemExit):
         main([str(tmp_path / "nowhere")])
+
+
+def test_glide_onset_is_where_the_core_starts_gliding_for_good():
+    from analysis.glide import glide_onset
+    # stuck for 30 periods, a false start of 5 periods, stuck 10 more, then one site per period for 50
+    g, x = track([0] * 30 + [1] * 5 + [0] * 10 + [1] * 50)
+    onset = glide_onset(g, x, NX, NY, B)
+    # the first 10-period window at >= 0.5 sites per period for good starts 5 periods before the glide
+    assert onset == pytest.approx((45 - 5 + 0.5) * GP, abs=0.51 * GP)
+    assert glide_onset(g, -x, NX, NY, B) == onset                      # either way along x
+    assert glide_onset(*track([1] * 40 + [0] * 20), NX, NY, B) is None  # stuck at the end: no onset
+    assert glide_onset(*track([1] * 5), NX, NY, B) is None              # shorter than a window
