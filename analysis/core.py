@@ -50,6 +50,16 @@ def lattice_spacing(frame):
     return float(frame["box"][0, 1] - frame["box"][0, 0]) / nbot
 
 
+def frame_extent(frame, spacing=None):
+    """(xlo, length, a) of a frame: the box's x origin and length, and the lattice spacing (spacing if given,
+    else lattice_spacing); ValueError where neither gives one."""
+    xlo, xhi = (float(v) for v in frame["box"][0])
+    a = spacing if spacing is not None else lattice_spacing(frame)
+    if a is None:
+        raise ValueError("no bottom-wall particles to infer the lattice spacing: pass spacing=")
+    return xlo, xhi - xlo, a
+
+
 def interface_y(frame):
     """Midpoint between the mean y of the bottom and top wall rows (box midpoint if either is absent)."""
     c = frame["columns"]
@@ -90,11 +100,7 @@ def find_core(frame, band=None, cluster_gap=None, bulk_types=BULK_TYPES, coord_c
     c = frame["columns"]
     if coord_column not in c:
         raise KeyError(f"frame has no '{coord_column}' column (columns: {list(c)})")
-    xlo, xhi = (float(v) for v in frame["box"][0])
-    length = xhi - xlo
-    a = spacing if spacing is not None else lattice_spacing(frame)
-    if a is None:
-        raise ValueError("no bottom-wall particles to infer the lattice spacing: pass spacing=")
+    xlo, length, a = frame_extent(frame, spacing)
     h = np.sqrt(3.0) / 2.0 * a
     band = 1.0 * h if band is None else band
     cluster_gap = 3.0 * a if cluster_gap is None else cluster_gap

@@ -41,7 +41,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import Delaunay, cKDTree
 
 from .atom_types import BULK_TYPES
-from .core import interface_y, lattice_spacing
+from .core import frame_extent, interface_y
 
 MARGIN = 4.0           # ghost images within this many spacings of either x end
 JOIN = 2.0             # defect sites closer than this many spacings belong to one defect
@@ -177,11 +177,8 @@ def _site_pairs(xs, ys, length, reach):
 def find_defects(frame, bulk_types=BULK_TYPES, spacing=None, join=JOIN, disorder_sites=DISORDER_SITES):
     """The defects of one dump frame (rule in the module docstring): a FrameDefects."""
     c = frame["columns"]
-    xlo, xhi = (float(v) for v in frame["box"][0])
-    length = xhi - xlo
-    a = spacing if spacing is not None else lattice_spacing(frame)
-    if a is None:
-        raise ValueError("no bottom-wall particles to infer the lattice spacing: pass spacing=")
+    xlo, length, a = frame_extent(frame, spacing)
+    xhi = xlo + length
     h = np.sqrt(3.0) / 2.0 * a
     y_int = interface_y(frame)
     x = xlo + np.mod(np.asarray(c["x"], float) - xlo, length)

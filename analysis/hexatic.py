@@ -25,7 +25,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .atom_types import BULK_TYPES
-from .core import lattice_spacing
+from .core import frame_extent, lattice_spacing
 
 
 def neighbour_pairs(x, y, length, r_cut):
@@ -60,11 +60,7 @@ def neighbour_pairs(x, y, length, r_cut):
 def psi6_frame(frame, r_cut=None, bulk_types=BULK_TYPES, spacing=None):
     """psi6_i (complex) of every bulk particle of a frame, in the frame's row order of those particles."""
     c = frame["columns"]
-    xlo, xhi = (float(v) for v in frame["box"][0])
-    length = xhi - xlo
-    a = spacing if spacing is not None else lattice_spacing(frame)
-    if a is None:
-        raise ValueError("no bottom-wall particles to infer the lattice spacing: pass spacing=")
+    _, length, a = frame_extent(frame, spacing)
     r_cut = 1.2 * a if r_cut is None else float(r_cut)
     x = np.asarray(c["x"], float)
     y = np.asarray(c["y"], float)
