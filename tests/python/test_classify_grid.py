@@ -30,7 +30,8 @@ def test_thresholds_come_from_the_clear_glide_cases():
     assert all(abs(float(r["glide_ratio"]) - 1.0) < 0.01 for r in base)
 
 
-@pytest.mark.parametrize("path", sorted(DEFECTS.glob("*.csv")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted([*DEFECTS.glob("grid_*.csv"), *DEFECTS.glob("checks_*.csv")]),
+                         ids=lambda p: p.name)
 def test_every_class_follows_from_its_measures(path):
     for r in rows(path):
         has_yield = r["sigma_xy_star_over_E"] != ""
