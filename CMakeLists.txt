@@ -2,7 +2,23 @@
 # LAMMPS source tree, and registers the test suite with CTest. The plugin must be loaded by an lmp built from
 # the same LAMMPS version with the same integer sizes and MPI (see docs/building.md).
 cmake_minimum_required(VERSION 3.16)
-project(dislocation_plugin VERSION 0.1 LANGUAGES CXX)
+# the project's version: the one line of VERSION (analysis/__init__.py reads it too; test_release_files.py checks
+# CITATION.cff and CHANGELOG.md against it)
+if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION")
+  message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}/VERSION is missing: it holds the project's version (MAJOR.MINOR.PATCH)")
+endif()
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION" _version_lines)
+list(LENGTH _version_lines _version_count)
+if(NOT _version_count EQUAL 1)
+  message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}/VERSION must hold one line MAJOR.MINOR.PATCH, not ${_version_count} lines")
+endif()
+string(STRIP "${_version_lines}" DISLOCATION_PLUGIN_VERSION)
+if(NOT DISLOCATION_PLUGIN_VERSION MATCHES "^[0-9]+\\.[0-9]+\\.[0-9]+$")
+  message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}/VERSION holds '${DISLOCATION_PLUGIN_VERSION}', not MAJOR.MINOR.PATCH")
+endif()
+project(dislocation_plugin VERSION ${DISLOCATION_PLUGIN_VERSION} LANGUAGES CXX)
+# a changed VERSION reconfigures an existing build tree
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION")
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
   message(FATAL_ERROR "In-source builds are not allowed: use cmake -S . -B build")
