@@ -1,19 +1,16 @@
 """Shared helpers for the plugin's pytest files: inline-script headers, dump and thermo parsing, error runs.
 
-Imported by the test files (pytest puts this directory on sys.path). LAMMPS is run through
-analysis.lammps_run, which reads LMP_BINARY, DISLOCATION_PLUGIN, MPIEXEC from the environment (set by CTest)
-or falls back to the bootstrap's locations.
+Imported by the test files (conftest.py puts this directory and the repository root on sys.path). LAMMPS is
+run through analysis.lammps_run, which reads LMP_BINARY, DISLOCATION_PLUGIN, MPIEXEC from the environment (set
+by CTest) or falls back to the bootstrap's locations.
 """
 import math
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
 
 from analysis.lammps_run import run_case, run_lammps, run_script  # noqa: E402,F401
 

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
 
 from analysis.lammps_run import run_case  # noqa: E402
+
+pytestmark = pytest.mark.lammps
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

@@ -1,17 +1,10 @@
 """analysis.series, analysis.dump and analysis.core on hand-made inputs (no LAMMPS)."""
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
-from analysis.core import find_core  # noqa: E402
-from analysis.dump import DumpError, read_dump  # noqa: E402
-from analysis.series import SeriesError, gamma_at_step, read_series, read_series_dict, wall_mean  # noqa: E402
+from analysis.core import find_core
+from analysis.dump import DumpError, read_dump
+from analysis.series import SeriesError, gamma_at_step, read_series, read_series_dict, wall_mean
 
 HEADER = "step,time,gamma,sxy_top,syy_top,sxy_bot,syy_bot,Zbar,ke\n"
 

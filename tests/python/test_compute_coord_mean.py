@@ -11,6 +11,8 @@ from MDAnalysis.lib.distances import self_capped_distance
 from lmp_helpers import (expect_error, lattice_script, model_script, read_dump, run_case, run_script,
                          thermo_rows)
 
+pytestmark = pytest.mark.lammps
+
 NX, NY = 12, 10            # 125 particles
 CASE = dict(Nx=NX, Ny=NY, relax_steps=3000, out_every=500)
 

@@ -15,6 +15,8 @@ from analysis.dump import read_dump
 from analysis.series import read_series
 from lmp_helpers import empty_box_script, expect_error, lattice_script, model_script, run_case, run_script, thermo_rows
 
+pytestmark = pytest.mark.lammps
+
 NX, NY = 24, 10            # 245 particles; the relaxed core holds ~10 defect particles
 CASE = dict(Nx=NX, Ny=NY, alpha=0.93, mu=0.1, relax_steps=3000, out_every=500)
 TOL_X = 1e-12              # of L, full-precision dumps

@@ -10,6 +10,8 @@ import pytest
 
 from lmp_helpers import empty_box_script, expect_error, lattice_script, model_script, run_script, thermo_rows
 
+pytestmark = pytest.mark.lammps
+
 NX, NY = 12, 10            # 125 particles
 D, E = 1.0e-3, 1.0e6
 RELAX_STEPS, SHEAR_STEPS = 3000, 2000

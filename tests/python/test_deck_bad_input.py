@@ -6,6 +6,8 @@ import pytest
 
 from analysis.lammps_run import run_case
 
+pytestmark = pytest.mark.lammps
+
 
 def beyond_double_range(name, value):
     """A number beyond the double range: LAMMPS 2025+ refuses its text ('out of range', the echoed command names

@@ -6,6 +6,8 @@ import pytest
 from analysis.dump import read_dump
 from analysis.lammps_run import run_script
 
+pytestmark = pytest.mark.lammps
+
 E, NU, D, RHO, ALPHA, NX, NY = 1.0e6, 0.45, 1.0e-3, 1000.0, 0.95, 10, 6
 K_N = E * np.sqrt(D) / (3.0 * (1.0 - NU**2))
 DT_PAPER = 8.9e-6

@@ -5,7 +5,11 @@ block-buffered stdout and log-file buffers; the plugin makes both line-buffered 
 import os
 import subprocess
 
+import pytest
+
 from analysis.lammps_run import ROOT, lmp_binary, mpi_prefix, plugin_path
+
+pytestmark = pytest.mark.lammps
 
 SMALL = dict(Nx=10, Ny=6, relax_steps=100, rate=1.0, strain=0.001)
 

@@ -16,6 +16,8 @@ from analysis import animate, figures_paper
 from analysis.dump import frame_steps, iter_dump_steps, read_dump
 from lmp_helpers import ROOT, run_case
 
+pytestmark = pytest.mark.lammps
+
 SMALL = dict(Nx=16, Ny=8, relax_steps=2000, out_every=250, rate=2.0, strain=0.02, snap_strain=0.005)
 GRID = [(0.93, 0.1), (0.93, 0.3), (0.97, 0.1), (0.97, 0.3)]
 

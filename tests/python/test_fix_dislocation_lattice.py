@@ -12,6 +12,8 @@ import pytest
 from lmp_helpers import (box_script, expect_error, lattice_script, lattice_sites, model_script, read_dump,
                          run_script)
 
+pytestmark = pytest.mark.lammps
+
 D = 1.0e-3
 RHO = 1000.0
 COLS = "id type x y radius mass f_lattice[1] f_lattice[2] f_lattice[3] f_lattice[4] f_lattice[5]"

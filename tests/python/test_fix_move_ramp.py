@@ -12,6 +12,8 @@ from analysis.series import read_series
 
 from lmp_helpers import INCLUDE, expect_error, lattice_script, model_script, read_dump, run_case, run_script
 
+pytestmark = pytest.mark.lammps
+
 NX, NY, ALPHA = 14, 8, 0.93
 COLUMNS = ("x", "y", "vx", "vy", "omegaz", "fx", "fy", "tqz")
 DT = 8.9e-6

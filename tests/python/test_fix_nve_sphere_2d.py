@@ -6,6 +6,8 @@ import pytest
 
 from lmp_helpers import expect_error, lattice_script, model_script, read_dump, run_case, run_script
 
+pytestmark = pytest.mark.lammps
+
 NX, NY, ALPHA = 14, 8, 0.93
 COLUMNS = ("x", "y", "vx", "vy", "omegaz", "fx", "fy", "tqz")
 

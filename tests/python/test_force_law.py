@@ -23,6 +23,8 @@ from scipy.optimize import brentq
 from analysis import force_law as fl
 from analysis.lammps_run import LammpsError, run_case, run_script
 
+pytestmark = pytest.mark.lammps
+
 ROOT = Path(os.environ.get("PROJECT_ROOT", Path(__file__).resolve().parents[2]))
 MODEL = ROOT / "inputs" / "include" / "model.lmp"
 

@@ -20,13 +20,13 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
 
 from analysis.dump import read_dump  # noqa: E402
 from analysis.generator import (box_bounds, build_atoms, data_density, lammps_mass, release_convention,  # noqa: E402
                                 target_mass, write_data)
 from analysis.lammps_run import DECK, run_script  # noqa: E402
+
+pytestmark = pytest.mark.lammps
 
 D, RHO = 1.0e-3, 1000.0
 CONFIG_DUMP = ("write_dump all custom ${outdir}/config.dump id type x y z radius mass vx vy omegaz "

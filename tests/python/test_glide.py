@@ -1,16 +1,15 @@
 """analysis.glide on synthetic core tracks with known answers, its refusals, and the Peierls period it
 shares with inputs/include/peierls.lmp."""
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
 
 from analysis.glide import glide_measures, peierls_strain  # noqa: E402
+
+pytestmark = pytest.mark.lammps
 
 NX, NY, B = 150, 60, 0.93e-3
 GP = peierls_strain(NX, NY)

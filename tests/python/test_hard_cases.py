@@ -8,6 +8,8 @@ import pytest
 from analysis.lammps_run import LammpsError, run_case
 from analysis.series import read_series
 
+pytestmark = pytest.mark.lammps
+
 SMALL = dict(Nx=16, Ny=8, relax_steps=20000, rate=0.5, strain=0.03, out_every=500, snap_strain=0.03)
 
 

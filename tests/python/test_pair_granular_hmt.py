@@ -26,6 +26,8 @@ import pytest
 
 from analysis.lammps_run import run_case, run_script
 
+pytestmark = pytest.mark.lammps
+
 NX, NY, D, RATE = 30, 12, 1.0e-3, 0.1
 MATERIAL = dict(E=1.0e6, e=0.6, nu=0.45)
 CASES = {

@@ -3,8 +3,12 @@ rate (gamma = Gamma rho pi d^3 / 6), removed before the shear, and at a rate bel
 it reaches the undamped relaxation's structure (Z-bar, core position) in fewer steps."""
 import math
 
+import pytest
+
 from analysis.series import read_series
 from lmp_helpers import run_case
+
+pytestmark = pytest.mark.lammps
 
 CASE = dict(Nx=20, Ny=10, mu=0.1, relax_stop="converged", relax_steps=100000, relax_min=1000, out_every=100,
             strain=1e-9)

@@ -27,6 +27,8 @@ from analysis.sweep.cli import parse_second_pass
 from analysis.sweep.second_pass import rate_rule_of_case, second_pass_case, shear_ramp_of_case, turn_start_strain
 from analysis.yield_point import find_yield, yield_rule_of_case
 
+pytestmark = pytest.mark.lammps
+
 PRESET = "tiny-stepped"
 STRESSES = ("sxy_top", "syy_top", "sxy_bot", "syy_bot")
 

@@ -7,6 +7,8 @@ from analysis.dump import read_dump
 from analysis.lammps_run import run_case
 from analysis.series import read_series
 
+pytestmark = pytest.mark.lammps
+
 CASE = dict(Nx=12, Ny=8, alpha=0.93, mu=0.1, relax_steps=3000, rate=0.5, strain=0.02, out_every=100,
             snap_strain=0.005)
 STRESSES = ("sxy_top", "syy_top", "sxy_bot", "syy_bot")

@@ -15,8 +15,6 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
 
 from analysis.classify import classify_series  # noqa: E402
 from analysis.coordination import geometric_zbar  # noqa: E402
@@ -25,6 +23,8 @@ from analysis.sweep import muc, presets  # noqa: E402
 from analysis.sweep.cases import is_finished  # noqa: E402
 from analysis.sweep.launch import layout, write_driver  # noqa: E402
 from analysis.sweep.results import CSV_COLUMNS, aggregate  # noqa: E402
+
+pytestmark = pytest.mark.lammps
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

@@ -15,12 +15,12 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
 
 from analysis.lammps_run import run_case  # noqa: E402
 from analysis.series import read_series, wall_mean  # noqa: E402
 from analysis.yield_point import DEFAULTS, estimate_noise, find_yield, yield_from_series, yield_report  # noqa: E402
+
+pytestmark = pytest.mark.lammps
 
 N = 400            # samples
 PEAK_INDEX = 200   # true yield sample

@@ -15,6 +15,8 @@ import pytest
 from lmp_helpers import INCLUDE, run_script
 from analysis.yield_point import find_yield
 
+pytestmark = pytest.mark.lammps
+
 OUT_EVERY = 10
 DG = 1.0e-6           # strain per step
 PEIERLS = 1.262e-4    # Peierls period of strain at Nx = 150, Ny = 60
