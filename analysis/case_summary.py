@@ -16,7 +16,8 @@ summary.json:
               shear_steps rate strain snap_strain H natoms); missing ones are left out, and
               'parameters_missing' lists them
   yield_rule  the yield-rule parameters used (analysis.yield_point)
-  results     yield (gamma*, sigma*_xy/E, sigma*_yy/E, index, step, or null with the reason),
+  results     yield: the first drop (gamma, sigma_xy/E, sigma_yy/E, index, step, or null with the reason),
+              glide_peak (analysis.yield_point.glide_peak: index, gamma, sxy, syy, or null where not resolved),
               end of relaxation (sigma/E of both walls, Zbar, ke, core position), end of shear
               (gamma, sigma/E, Zbar, ke), core in the last shear.dump frame
 """
@@ -89,10 +90,11 @@ def summarize(case_dir, **yield_params):
     # the deck's own yield rule (its 'Yield rule:' log line), unless parameters are given explicitly
     rule = dict(yield_rule_of_case(case))
     rule.update({k: v for k, v in yield_params.items() if v is not None})
-    yrep = yield_report(case / "shear.csv", **rule)
+    yrep = yield_report(case / "shear.csv", Nx=params.get("Nx"), Ny=params.get("Ny"), **rule)
     results = {
         "yield": yrep["yield"],
         "yield_reason": yrep["reason"],
+        "glide_peak": yrep["glide_peak"],
         "relaxation_end": _series_end(relax),
         "core_relaxed": _core(case / "relaxed.dump"),
         "shear_end": _series_end(shear),

@@ -12,6 +12,9 @@ the glide is: the ratio over consecutive windows of a few Peierls periods (its s
 displacement over each single Peierls period (stick: less than half a site; multi-site hops: more than one
 and a half). Given the wall stress too, the stress side of the same periods: its mean, and its swing (max - min)
 within each period, the saw-tooth of a core that sticks while the crystal loads and hops when it yields.
+
+glide_onset is the strain from which the core glides for good; analysis.yield_point.glide_peak, the headline
+yield point of a glide case, is the first sigma_xy maximum that stands for WINDOW_PERIODS periods.
 """
 import math
 

@@ -30,7 +30,8 @@ yield). Every yield point reports its drop and drop/noise, and the largest earli
 threshold: near 1, an earlier slip only just stayed under it, and the yield point is fragile.
 
 No drop found -> None ("no yield"); fewer than min_points (default 8) usable samples -> None as well.
-CLI:  /usr/bin/python3 -m analysis.yield_point runs/case/shear.csv [--drop-frac 0.05 ...]  (prints JSON)
+CLI:  /usr/bin/python3 -m analysis.yield_point runs/case [--drop-frac 0.05 ...]  (prints JSON: the first drop and
+the glide peak by the case's own rule, as its summary.json has them; a bare CSV gets the defaults below)
 """
 import argparse
 import json
@@ -41,6 +42,9 @@ from pathlib import Path
 from dataclasses import asdict, dataclass
 
 import numpy as np
+
+from .glide import WINDOW_PERIODS, peierls_strain
+from .lammps_log import deck_parameters
 
 DEFAULTS = dict(drop_frac=0.05, noise_k=10.0, abs_threshold=None, noise_window=0.2, noise_min_points=8,
                 min_points=8, min_drop_samples=1, after=0.0, start=None)
@@ -151,6 +155,56 @@ def find_yield(gamma, sxy, syy=None, *, drop_frac=DEFAULTS["drop_frac"], noise_k
                       earlier_drop_over_threshold=earlier)
 
 
+@dataclass
+class Peak:
+    index: int            # row of the peak in the input arrays
+    gamma: float
+    sxy: float            # sigma_xy/E there (mean of both walls)
+    syy: float            # sigma_yy/E there, nan when not given
+
+    def as_dict(self):
+        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in asdict(self).items()}
+
+
+def standing_peak(gamma, sxy, syy=None, *, span, start=None, after=0.0):
+    """The first maximum of sigma_xy that stands for `span` of strain: the first sample that is the running
+    maximum (of the usable samples, from `start` on) and that no sample in (gamma_i, gamma_i + span] exceeds.
+    A slip that the loading recovers within `span` is passed over. Only samples past `after` can be the peak.
+    None when the series ends less than `span` after every candidate (it cannot tell), or has no usable row."""
+    gamma = np.asarray(gamma, float)
+    sxy = np.asarray(sxy, float)
+    if gamma.shape != sxy.shape or gamma.ndim != 1:
+        raise ValueError(f"gamma and sxy must be 1-d of equal length, got {gamma.shape} and {sxy.shape}")
+    if not span > 0.0:
+        raise ValueError(f"span = {span} must be > 0")
+    syy_arr = np.full_like(sxy, np.nan) if syy is None else np.asarray(syy, float)
+    usable = np.isfinite(gamma) & np.isfinite(sxy)
+    if start is not None:
+        usable &= gamma >= start
+    rows = np.nonzero(usable)[0]
+    if not len(rows):
+        return None
+    g, s = gamma[rows], sxy[rows]
+    running_max = np.maximum.accumulate(s)
+    for i in np.nonzero((s >= running_max) & (g > after))[0]:
+        hi = np.searchsorted(g, g[i] + span, side="right")
+        if hi == len(g) and g[-1] < g[i] + span:
+            return None
+        if s[i + 1:hi].max(initial=-np.inf) <= s[i]:
+            j = int(rows[i])
+            return Peak(index=j, gamma=float(gamma[j]), sxy=float(sxy[j]), syy=float(syy_arr[j]))
+    return None
+
+
+def glide_peak(gamma, sxy, syy, Nx, Ny, start=None, after=0.0):
+    """The yield point of glide: the first maximum of sigma_xy that it does not exceed over the next
+    WINDOW_PERIODS Peierls periods (standing_peak). The precursor slips on the way up are hops of the core that
+    the loading recovers within a few periods; the stress stops rising for good where the core first carries
+    the imposed strain (v_d = N_x v_w), about a window after analysis.glide.glide_onset (docs/analysis.md).
+    None where the series ends too soon after every candidate."""
+    return standing_peak(gamma, sxy, syy, span=WINDOW_PERIODS * peierls_strain(Nx, Ny), start=start, after=after)
+
+
 def yield_rule_of_case(case_dir):
     """The deck's own stop rule of a case (its 'Yield rule:' line in log.lammps, the last one) as find_yield
     parameters: {'drop_frac', 'abs_threshold', 'after'} (and 'start' for a rate-stepped shear); {} for a case
@@ -175,9 +229,11 @@ def yield_from_series(series, **params):
     return find_yield(series["gamma"], sxy, syy, **params)
 
 
-def yield_report(csv_path, **params):
-    """JSON-ready dict for a shear.csv: {'file', 'samples', 'params', 'yield': {...} or None, 'reason'}."""
-    from .series import read_series
+def yield_report(csv_path, Nx=None, Ny=None, **params):
+    """JSON-ready dict for a shear.csv: {'file', 'samples', 'params', 'yield': {...} or None, 'reason',
+    'glide_peak': {...} or None}; the glide peak needs the crystal's Nx, Ny (its Peierls period), and is
+    searched from the rule's start and past its after."""
+    from .series import read_series, wall_mean
     series = read_series(csv_path)
     used = dict(DEFAULTS, **params)
     yp = yield_from_series(series, **used)
@@ -191,27 +247,48 @@ def yield_report(csv_path, **params):
         n_ok = int(np.sum(np.isfinite(series["gamma"])))
         out["reason"] = (f"series too short ({n_ok} samples < min_points = {used['min_points']})"
                          if n_ok < max(used["min_points"], 3) else "no drop of sigma_xy beyond the threshold")
+    peak = None
+    if Nx and Ny is not None and len(series):
+        sxy, syy = wall_mean(series)
+        peak = glide_peak(series["gamma"], sxy, syy, int(Nx), int(Ny), start=used["start"], after=used["after"])
+    out["glide_peak"] = peak.as_dict() if peak else None
+    return out
+
+
+def case_report(path, **overrides):
+    """yield_report of a case (its directory, or its shear.csv) with the case's own rule (yield_rule_of_case;
+    DEFAULTS without a 'Yield rule:' line), the given non-None overrides on top, and its Nx, Ny from log.lammps:
+    the same first drop and glide peak as the case's summary.json."""
+    path = Path(path)
+    case = path if path.is_dir() else path.parent
+    csv_path = case / "shear.csv" if path.is_dir() else path
+    rule = dict(yield_rule_of_case(case), **{k: v for k, v in overrides.items() if v is not None})
+    log = case / "log.lammps"
+    p = deck_parameters(log) if log.exists() else {}
+    out = yield_report(csv_path, Nx=p.get("Nx"), Ny=p.get("Ny"), **rule)
+    out["rule_source"] = "deck" if yield_rule_of_case(case) else "defaults"
     return out
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python3 -m analysis.yield_point",
-                                 description="First-drop yield point of a case's shear.csv (JSON on stdout).")
-    ap.add_argument("csv", help="shear.csv of a case")
-    ap.add_argument("--drop-frac", type=float, default=DEFAULTS["drop_frac"],
-                    help="relative drop below the running maximum (default %(default)s)")
-    ap.add_argument("--noise-k", type=float, default=DEFAULTS["noise_k"],
-                    help="noise floor in units of the early-run noise estimate (default %(default)s)")
+                                 description="First drop and glide peak of a case (JSON on stdout), by the rule "
+                                             "the case's deck ran with unless overridden.")
+    ap.add_argument("case", help="a case directory, or its shear.csv")
+    ap.add_argument("--drop-frac", type=float, default=None,
+                    help=f"relative drop below the running maximum (default: the deck's, else {DEFAULTS['drop_frac']})")
+    ap.add_argument("--noise-k", type=float, default=None,
+                    help=f"noise floor in units of the early-run noise estimate (default {DEFAULTS['noise_k']})")
     ap.add_argument("--abs-threshold", type=float, default=None,
-                    help="absolute floor in sigma/E, replacing noise_k*noise")
-    ap.add_argument("--min-drop-samples", type=int, default=DEFAULTS["min_drop_samples"],
-                    help="consecutive samples the drop must last (default %(default)s)")
+                    help="absolute floor in sigma/E, replacing noise_k*noise (default: the deck's yield_floor)")
+    ap.add_argument("--min-drop-samples", type=int, default=None,
+                    help=f"consecutive samples the drop must last (default {DEFAULTS['min_drop_samples']})")
     args = ap.parse_args(argv)
     try:
-        report = yield_report(args.csv, drop_frac=args.drop_frac, noise_k=args.noise_k,
-                              abs_threshold=args.abs_threshold, min_drop_samples=args.min_drop_samples)
-    except (OSError, ValueError) as exc:
-        print(f"yield_point: {exc}", file=sys.stderr)
+        report = case_report(args.case, drop_frac=args.drop_frac, noise_k=args.noise_k,
+                             abs_threshold=args.abs_threshold, min_drop_samples=args.min_drop_samples)
+    except (OSError, ValueError, KeyError) as exc:
+        print(f"yield_point: {args.case}: {exc}", file=sys.stderr)
         return 2
     print(json.dumps(report, indent=2))
     return 0

@@ -53,7 +53,9 @@ def parse_second_pass(items, preset):
                              f"'{DECK_RATE}')") from None
         if not ((rate == DECK_RATE or (math.isfinite(rate) and rate > 0)) and 0 <= kappa < 1):
             raise SystemExit(f"--second-pass {it!r}: needs RATE > 0 and 0 <= KAPPA < 1")
-        classes[cls] = dict(rate=rate, kappa=kappa)
+        # the class's own pass-2 length stays (a glide pass 2 runs on to resolve the glide peak)
+        kept = {k: v for k, v in classes.get(cls, {}).items() if k == "post_yield"}
+        classes[cls] = dict(rate=rate, kappa=kappa, **kept)
     return dict(spec, classes=classes)
 
 

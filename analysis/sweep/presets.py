@@ -65,6 +65,11 @@ FAST_DECK_SAMPLES = 25
 # (the analysis finds the same first drop in a series that ends at the deck's detection, docs/accuracy-vs-cost.md
 # 5.14); about 10 series rows at 0.02/s
 STEPPED_POST_YIELD = 5e-5
+# ... but a glide case's pass 2 runs on to resolve its headline event, the glide peak (analysis.yield_point.glide_peak:
+# a maximum that stands for 10 Peierls periods, 1.3e-3 of strain at the paper's size): at 0.02/s it came up to
+# 3.3e-3 after the first drop on the 19 glide cases at mu >= 0.03 (docs/reproduction.md, "The yield point");
+# the pass is still capped 0.01 past the fast first drop (second_pass.stepped_pass)
+STEPPED_GLIDE_POST_YIELD = 0.01
 # the relaxation's kinetic-energy bound: 10x the deck's 1e-7, 18-43 % fewer relaxation steps, sigma*_xy within
 # 0.16 % (glide) and 0.35 % (breakage) of the 1e-7 preset's on nine cases; 1e-5 put alpha 0.95, mu 0.05 at
 # +1.47 % (docs/accuracy-vs-cost.md 5.12, 5.14)
@@ -180,7 +185,8 @@ PRESETS = {
                        relax_damp=STEPPED_RELAX_DAMP, relax_damp_from=STEPPED_RELAX_DAMP_FROM),
         regimes=small_mu_regimes(STEPPED_SMALL_MU_REGIMES, STEPPED_POST_YIELD, relax_tol_ke=DECK_RELAX_TOL_KE,
                                  relax_damp=0, relax_damp_from=0, peierls_samples=FAST_DECK_SAMPLES),
-        second_pass=dict(classes={"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA),
+        second_pass=dict(classes={"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA,
+                                                post_yield=STEPPED_GLIDE_POST_YIELD),
                                   "breakage": dict(rate=STEPPED_BREAKAGE_RATE, kappa=STEPPED_BREAKAGE_KAPPA,
                                                    kappa_max=STEPPED_BREAKAGE_KAPPA_MAX,
                                                    kappa_per_departure=STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE)},

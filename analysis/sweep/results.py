@@ -10,7 +10,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from ..case_summary import summarize
-from ..classify import CLASS_BREAK, classify_case
+from ..classify import CLASS_BREAK, CLASS_GLIDE, classify_case
 from ..files import json_safe, read_json, source_digest, write_json_atomic, write_text_atomic
 from ..lammps_log import loop_time
 from ..series import read_series, wall_mean
@@ -52,8 +52,9 @@ def ensure_summary(case_dir, **thresholds):
     return summarize_case(case_dir, **thresholds)
 
 
-CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate", "yield_rate", "sigma_xy_star_over_E",
-               "sigma_yy_star_over_E", "ratio", "gamma_star", "sigma_xy_max_over_E", "Zbar_start", "Zbar_at_0.13", "Zbar_end",
+CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate", "yield_rate", "yield_event",
+               "sigma_xy_star_over_E", "sigma_yy_star_over_E", "ratio", "gamma_star", "sigma_xy_first_drop_over_E",
+               "gamma_first_drop", "sigma_xy_peak_over_E", "gamma_peak", "sigma_xy_max_over_E", "Zbar_start", "Zbar_at_0.13", "Zbar_end",
                "gamma_end", "class", "class_strain", "n_dislocations", "excess", "excess_max", "first_excess_strain",
                "n_point", "n_disordered", "disordered_sites", "max_rows_from_glide_plane", "glide_ratio",
                "window_ratio_std", "stick_fraction", "multi_hop_fraction", "class_dz_psi6", "dZbar_max", "dZ_per_column",
@@ -64,23 +65,48 @@ CSV_COLUMNS = ("case", "alpha", "mu", "dislocation", "Nx", "Ny", "natoms", "rate
 ALT_DROP_FRACS = (0.01, 0.05)   # the rule's drop fraction changed, other parameters kept: the choice's effect
 
 
+EVENT_FIRST_DROP = "first drop"
+EVENT_GLIDE_PEAK = "glide peak"
+
+
 def _yield_columns(case_dir, s):
-    """The first-drop columns of a case (its summary s): sigma*, gamma*, the drop and the rule's variants."""
+    """The yield columns of a case (its summary s): the first drop (sigma, gamma, the drop, the rule's variants),
+    the glide peak (the summary's, yield_point.glide_peak) and the stresses there."""
     y = s["results"]["yield"]
-    sxy = y["sxy"] if y else None
-    syy = y["syy"] if y else None
-    alt = {}
+    rule = {k: v for k, v in (s.get("yield_rule") or {}).items() if k in YIELD_DEFAULTS}
     shear = read_series(Path(case_dir) / "shear.csv")
+    sxy = wall_mean(shear)[0]
+    alt = {}
     for frac in ALT_DROP_FRACS:
-        rule = {k: v for k, v in dict(s.get("yield_rule") or {}, drop_frac=frac).items() if k in YIELD_DEFAULTS}
-        yp = find_yield(shear["gamma"], wall_mean(shear)[0], None, **rule)
+        yp = find_yield(shear["gamma"], sxy, None, **dict(rule, drop_frac=frac))
         alt[frac] = yp.sxy if yp else None
-    return {"sigma_xy_star_over_E": sxy, "sigma_yy_star_over_E": syy,
-            "ratio": (sxy / syy) if (sxy is not None and syy) else None,
-            "gamma_star": y["gamma"] if y else None,
+    peak = s["results"]["glide_peak"]
+    return {"first_drop": y, "peak": peak,
+            "sigma_xy_first_drop_over_E": y["sxy"] if y else None, "gamma_first_drop": y["gamma"] if y else None,
+            "sigma_xy_peak_over_E": peak["sxy"] if peak else None, "gamma_peak": peak["gamma"] if peak else None,
             "drop_over_E": y.get("drop") if y else None, "drop_over_noise": y.get("drop_over_noise") if y else None,
             "earlier_drop_over_threshold": y.get("earlier_drop_over_threshold") if y else None,
             "sigma_xy_star_drop1pct": alt[0.01], "sigma_xy_star_drop5pct": alt[0.05]}
+
+
+def headline_yield(cls, first_drop, peak):
+    """The event the headline sigma* reports (docs/analysis.md, "Yield point"), and its {sxy, syy, gamma}: a
+    glide case's glide peak where its series resolves one, else the first drop (breakage, and glide whose
+    shear ends within a window of its first drop); (None, None) without either."""
+    if cls == CLASS_GLIDE and peak is not None:
+        return EVENT_GLIDE_PEAK, peak
+    if first_drop is not None:
+        return EVENT_FIRST_DROP, first_drop
+    return None, None
+
+
+def _headline_columns(row):
+    """Pop the yield events out of a row and fill the headline columns from the one headline_yield picks."""
+    event, y = headline_yield(row["class"], row.pop("first_drop"), row.pop("peak"))
+    sxy, syy = (y["sxy"], y["syy"]) if y else (None, None)
+    row.update(yield_event=event, sigma_xy_star_over_E=sxy, sigma_yy_star_over_E=syy,
+               ratio=(sxy / syy) if (sxy is not None and syy) else None, gamma_star=y["gamma"] if y else None)
+    return row
 
 
 def case_row(case_dir, **thresholds):
@@ -134,7 +160,7 @@ def case_row(case_dir, **thresholds):
             row["shear_steps"] += steps2 - (restart_step(v2["restart_file"]) if v2.get("resume") == "yes" else 0)
         if row["wall_time_s"] is not None and s2["sweep"].get("wall_time_s") is not None:
             row["wall_time_s"] += s2["sweep"]["wall_time_s"]
-    return row
+    return _headline_columns(row)
 
 
 def _try_summary(cdir):

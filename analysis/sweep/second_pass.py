@@ -128,7 +128,7 @@ def second_pass_case(case):
         series = read_series(cdir / "shear.csv")
         kappa = kappa_of_case(series, per_class, y["gamma"])
         stepped = stepped_pass(fast, y["gamma"], slow, kappa, cdir / "relaxed.restart", settle=spec["settle"],
-                               post_yield=fmt_num(spec["post_yield"]))
+                               post_yield=fmt_num(per_class.get("post_yield", spec["post_yield"])))
         approach = float(stepped["approach_strain"])
         if approach < 0.5 * (2.0 * fast + slow) * ramp:
             # too early a first drop for the start ramp and the turn: the whole shear at the slow rate

@@ -8,8 +8,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 
 from analysis.glide import glide_measures, peierls_strain  # noqa: E402
-
-pytestmark = pytest.mark.lammps
+from analysis.yield_point import glide_peak  # noqa: E402
 
 NX, NY, B = 150, 60, 0.93e-3
 GP = peierls_strain(NX, NY)
@@ -83,6 +82,7 @@ def test_start_nan_and_refusals():
         glide_measures(g, x, 0, NX, NY, 0.0)
 
 
+@pytest.mark.lammps
 def test_peierls_period_matches_the_deck(tmp_path):
     from analysis.lammps_run import run_script
     inc = ROOT / "inputs" / "include" / "peierls.lmp"
@@ -143,3 +143,56 @@ def test_glide_onset_is_where_the_core_starts_gliding_for_good():
     assert glide_onset(g, -x, NX, NY, B) == onset                      # either way along x
     assert glide_onset(*track([1] * 40 + [0] * 20), NX, NY, B) is None  # stuck at the end: no onset
     assert glide_onset(*track([1] * 5), NX, NY, B) is None              # shorter than a window
+
+
+def loading(slips, peak_at, n_periods=80, samples=25, modulus=0.1, plateau=0.9):
+    """sigma_xy(gamma) of a glide case: a linear rise at `modulus` with precursor slips (gamma, size, hold: the
+    stress falls by size and stays there while the slip takes up `hold` of strain, then the loading climbs
+    on), to a peak at peak_at, then a saw-tooth plateau at `plateau` times the peak, a tooth per Peierls period."""
+    g = np.arange(n_periods * samples + 1) * GP / samples
+    elastic = g.copy()
+    for at, _, hold in slips:
+        elastic -= np.clip(g - at, 0.0, hold)
+    s = modulus * elastic
+    for at, size, hold in slips:
+        s[(g > at) & (g <= at + hold)] -= size
+    after = g > peak_at
+    top = s[~after].max()
+    s[after] = top * (plateau + 0.05 * ((g[after] - peak_at) / GP % 1.0))
+    return g, s
+
+
+def test_glide_peak_passes_over_recovered_slips():
+    """The glide peak is the first maximum that stands for 10 Peierls periods: slips recovered within them
+    are passed over (the 0.2 % first drop stops at the first), a slip that takes longer to recover is the peak,
+    and a series that ends within the window of every candidate resolves none."""
+    from analysis.yield_point import find_yield, standing_peak
+    peak_at = 40 * GP
+    slips = [(10 * GP, 0.005 * 0.1 * 10 * GP, 3 * GP), (25 * GP, 0.01 * 0.1 * 22 * GP, 6 * GP)]
+    g, s = loading(slips, peak_at)
+    first = find_yield(g, s, drop_frac=0.002, abs_threshold=0.0)
+    assert first.gamma == pytest.approx(10 * GP, abs=GP / 25)          # the first slip: a 0.5 % drop
+    peak = glide_peak(g, s, None, NX, NY)
+    assert peak.gamma == pytest.approx(peak_at, abs=GP / 25)
+    assert peak.sxy == pytest.approx(0.1 * (peak_at - 9 * GP), rel=1e-6)
+    # a slip held over 12 periods stands for 10: it is the peak
+    g2, s2 = loading([(25 * GP, 0.01 * 0.1 * 25 * GP, 12 * GP)], peak_at)
+    assert glide_peak(g2, s2, None, NX, NY).gamma == pytest.approx(25 * GP, abs=GP / 25)
+    # the series ends 5 periods after the peak: not resolved, and the same with `start` past every sample
+    keep = g <= peak_at + 5 * GP
+    assert glide_peak(g[keep], s[keep], None, NX, NY) is None
+    assert glide_peak(g, s, None, NX, NY, start=g[-1] + GP) is None
+    # only samples past `after` can be the peak: the held slip is passed over, the true peak found
+    assert glide_peak(g2, s2, None, NX, NY, after=30 * GP).gamma == pytest.approx(peak_at, abs=GP / 25)
+    assert standing_peak(g, s, span=1e-12).gamma == pytest.approx(GP / 25)  # a step up at once: the first row
+    with pytest.raises(ValueError):
+        standing_peak(g, s, span=0.0)
+
+
+def test_headline_yield_is_the_glide_peak_of_glide_and_the_first_drop_else():
+    from analysis.sweep.results import EVENT_FIRST_DROP, EVENT_GLIDE_PEAK, headline_yield
+    drop, peak = dict(sxy=1.0, syy=10.0, gamma=0.01), dict(sxy=1.1, syy=10.0, gamma=0.012)
+    assert headline_yield("glide", drop, peak) == (EVENT_GLIDE_PEAK, peak)
+    assert headline_yield("glide", drop, None) == (EVENT_FIRST_DROP, drop)
+    assert headline_yield("breakage", drop, peak) == (EVENT_FIRST_DROP, drop)
+    assert headline_yield("breakage", None, peak) == (None, None)

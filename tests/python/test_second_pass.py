@@ -19,7 +19,7 @@ from analysis.sweep.cases import PASS2_DIR, restart_step
 from analysis.sweep.presets import (DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, STEPPED_BREAKAGE_KAPPA,
                                     STEPPED_BREAKAGE_KAPPA_MAX, STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE,
                                     SMALL_MU_POST_YIELD, STEPPED_NO_YIELD_CAP, STEPPED_POST_YIELD,
-                                    STEPPED_BREAKAGE_RATE, STEPPED_FAST_RATE, STEPPED_KAPPA,
+                                    STEPPED_BREAKAGE_RATE, STEPPED_FAST_RATE, STEPPED_GLIDE_POST_YIELD, STEPPED_KAPPA,
                                     STEPPED_RELAX_DAMP, STEPPED_RELAX_DAMP_FROM, STEPPED_RELAX_TOL_KE,
                                     STEPPED_SLOW_RATE, grid_cases, make_case)
 from analysis.sweep.results import read_results
@@ -170,7 +170,8 @@ def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_
             assert float(v["relax_tol_ke"]) == STEPPED_RELAX_TOL_KE
             assert float(v["relax_damp"]) == STEPPED_RELAX_DAMP
             assert int(v["relax_damp_from"]) == STEPPED_RELAX_DAMP_FROM
-            assert c["second_pass"]["classes"] == {"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA),
+            assert c["second_pass"]["classes"] == {"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA,
+                                                                 post_yield=STEPPED_GLIDE_POST_YIELD),
                                                    "breakage": dict(rate=STEPPED_BREAKAGE_RATE,
                                                                     kappa=STEPPED_BREAKAGE_KAPPA,
                                                                     kappa_max=STEPPED_BREAKAGE_KAPPA_MAX,
@@ -261,6 +262,9 @@ def test_second_pass_option_changes_only_the_named_class():
     assert "glide" not in parse_second_pass(["glide=none"], "paper-stepped")["classes"]
     assert parse_second_pass(["breakage=deck:0.3"], "paper-stepped")["classes"]["breakage"] == dict(rate="deck", kappa=0.3)
     assert parse_second_pass(None, "paper-stepped") is None
+    # a new rate and kappa keep the class's own pass-2 length (a glide pass 2 resolves the glide peak)
+    assert parse_second_pass(["glide=0.01:0.5"], "paper-stepped")["classes"]["glide"] == dict(
+        rate=0.01, kappa=0.5, post_yield=STEPPED_GLIDE_POST_YIELD)
     with pytest.raises(SystemExit, match="has no second pass"):
         parse_second_pass(["glide=0.02:0.7"], "paper")
 

@@ -20,8 +20,6 @@ from analysis.lammps_run import run_case  # noqa: E402
 from analysis.series import read_series, wall_mean  # noqa: E402
 from analysis.yield_point import DEFAULTS, estimate_noise, find_yield, yield_from_series, yield_report  # noqa: E402
 
-pytestmark = pytest.mark.lammps
-
 N = 400            # samples
 PEAK_INDEX = 200   # true yield sample
 PEAK = 1.0e-3      # sigma*_xy/E
@@ -192,6 +190,7 @@ def real_case(tmp_path_factory):
     return out
 
 
+@pytest.mark.lammps
 def test_real_run_yield(real_case):
     series = read_series(real_case / "shear.csv")
     sxy, syy = wall_mean(series)
@@ -209,7 +208,7 @@ def test_real_run_yield(real_case):
                                          DEFAULTS["noise_k"] * yp.noise))
     assert yp.index < yp.drop_index < len(series)
 
-    # the CLI prints the same point as JSON
+    # the CLI prints the same point as JSON (this deck ran without a yield rule: the defaults)
     proc = subprocess.run([sys.executable, "-m", "analysis.yield_point", str(real_case / "shear.csv")],
                           cwd=str(ROOT), capture_output=True, text=True, timeout=60,
                           env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
@@ -243,3 +242,45 @@ def test_rule_of_a_rate_stepped_case_has_its_start(tmp_path):
         "Yield rule: yield_drop 0.002 yield_floor 1e-7 yield_after 6.3e-05\n")
     assert yield_rule_of_case(tmp_path) == {"drop_frac": 0.002, "abs_threshold": 1e-7, "after": 6.3e-05,
                                             "start": 0.0190531}
+
+
+def test_every_way_of_asking_gives_the_case_rule(tmp_path):
+    """The CLI on a case directory or on its shear.csv, case_report and the case's summary.json give the same
+    first drop and glide peak, by the rule the deck logged (a 0.2 % drop here, which catches a 0.5 % slip the
+    5 % default passes over); an explicit option overrides the deck's rule."""
+    from analysis.case_summary import summarize
+    from analysis.glide import peierls_strain
+    from analysis.series import COLUMNS, OPTIONAL_COLUMNS
+    from analysis.yield_point import case_report, main
+    nx, ny = 150, 60
+    gp = peierls_strain(nx, ny)
+    g = np.arange(2001) * gp / 25
+    s = 0.1 * (g - np.clip(g - 10 * gp, 0.0, 3 * gp))               # a slip at 10 periods takes up 3 of strain
+    s[(g > 10 * gp) & (g <= 13 * gp)] -= 0.005 * 0.1 * 10 * gp       # ... and drops the stress by 0.5 %
+    s[g > 40 * gp] = s[g <= 40 * gp].max() * 0.9                     # the glide peak, then a plateau
+    cols = COLUMNS + OPTIONAL_COLUMNS
+    rows = [",".join(cols)]
+    for i, (gi, si) in enumerate(zip(g, s)):
+        v = dict.fromkeys(cols, 0.0)
+        v.update(step=i, gamma=gi, sxy_top=si, sxy_bot=si, syy_top=-1e-2, syy_bot=-1e-2, Zbar=6.0)
+        rows.append(",".join(str(v[c]) for c in cols))
+    (tmp_path / "shear.csv").write_text("\n".join(rows) + "\n")
+    (tmp_path / "log.lammps").write_text(f"fix lat all dislocation/lattice {nx} {ny} 0.93 0.001 2500\n"
+                                         "Yield rule: yield_drop 0.002 yield_floor 1e-07 yield_after 1e-05\n")
+    (tmp_path / "done.json").write_text(json.dumps({"status": "complete"}))
+    from_dir, from_csv = case_report(tmp_path), case_report(tmp_path / "shear.csv")
+    assert from_dir == from_csv and from_dir["rule_source"] == "deck"
+    assert from_dir["yield"]["gamma"] == pytest.approx(10 * gp, abs=gp / 25)       # the 0.2 % rule's slip
+    assert from_dir["glide_peak"]["gamma"] == pytest.approx(40 * gp, abs=gp / 25)
+    assert find_yield(g, s) is None or find_yield(g, s).gamma > 11 * gp          # the 5 % default: not the slip
+    summary = summarize(tmp_path)["results"]
+    assert summary["yield"]["sxy"] == from_dir["yield"]["sxy"]
+    assert summary["glide_peak"] == from_dir["glide_peak"]
+    proc = subprocess.run([sys.executable, "-m", "analysis.yield_point", str(tmp_path)], cwd=str(tmp_path),
+                          capture_output=True, text=True, timeout=60, env={"PATH": "/usr/bin:/bin",
+                                                                          "PYTHONPATH": str(ROOT)})
+    assert proc.returncode == 0, proc.stderr
+    cli = json.loads(proc.stdout)
+    assert cli["yield"]["sxy"] == from_dir["yield"]["sxy"] and cli["glide_peak"] == from_dir["glide_peak"]
+    assert case_report(tmp_path, drop_frac=0.05)["params"]["drop_frac"] == 0.05
+    assert main([str(tmp_path / "nowhere")]) == 2
