@@ -38,3 +38,28 @@ def test_compare_counts_and_filters(tmp_path):
     proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "grid_compare.py"), ref, other, "--class",
                            "breakage"], capture_output=True, text=True, check=True)
     assert [l.split("|")[1].strip() for l in proc.stdout.splitlines() if l.startswith("| 0.")] == ["0.93, 0.5", "0.97, 0.5"]
+
+
+def test_compare_other_columns_and_every_case(tmp_path):
+    """--stress/--strain compare another pair of columns (here the glide peak's), --all keeps the bisection
+    and control rows, and a column the reference lacks is an error naming it."""
+    cols = COLUMNS + ("sigma_xy_peak_over_E", "gamma_peak")
+    def table(name, rows):
+        with open(tmp_path / name, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(cols)
+            w.writerows(rows)
+        return str(tmp_path / name)
+    ref = table("ref.csv", [("a0.93_mu0.1", 0.93, 0.1, "yes", "glide", 1.0e-3, 0.02, 1.1e-3, 0.022),
+                            ("a0.93_mu0.116667", 0.93, 0.116667, "yes", "glide", 1.2e-3, 0.03, 1.3e-3, 0.032)])
+    other = table("other.csv", [("a0.93_mu0.1", 0.93, 0.1, "yes", "glide", 0.9e-3, 0.02, 1.1099e-3, 0.022),
+                                ("a0.93_mu0.116667", 0.93, 0.116667, "yes", "glide", 1.2e-3, 0.03, 1.2e-3, 0.031)])
+    run = lambda *a: subprocess.run([sys.executable, str(ROOT / "benchmarks" / "grid_compare.py"), ref, other, "--labels",
+                                     "ref", "other", *a], capture_output=True, text=True)
+    proc = run("--stress", "sigma_xy_peak_over_E", "--strain", "gamma_peak")
+    assert proc.returncode == 0 and "- other: 1 cases; within 1 %: 1, within 2 %: 1; largest +0.90 %" in proc.stdout
+    assert "sigma_xy_peak_over_E ref" in proc.stdout.splitlines()[0]
+    proc = run("--stress", "sigma_xy_peak_over_E", "--strain", "gamma_peak", "--all")
+    assert "- other: 2 cases; within 1 %: 1, within 2 %: 1; largest -7.69 %" in proc.stdout
+    proc = run("--stress", "sigma_xy_nowhere")
+    assert proc.returncode == 2 and "no column sigma_xy_nowhere" in proc.stderr
