@@ -89,6 +89,8 @@ BAD = [
     ("pair", "hertz", "deck variable pair = hertz must be granular or granular/hmt"),
     ("integrator", "verlet", "deck variable integrator = verlet must be stock or inplane"),
     ("wall_motion", "rigid", "deck variable wall_motion = rigid must be stock or ramp"),
+    # a retired variable is an error, not silently ignored
+    ("breakage_stop", "0.5", "deck variable breakage_stop is no longer read"),
 ]
 
 
