@@ -4,8 +4,8 @@ the grid cases only (dislocation yes, mu on the preset's grid; bisection and con
     python3 -m analysis.grid_tables runs/paper_study/results.csv [--mus 0 1e-4 ...] > tables.md
 
 Cells: the class letter with the defects the shear made (excess_max) and the core's v_d/(N_x v_w), and in
-brackets the former D_Z/psi6 rule's letter where it differs, and D_Z per column; sigma*_xy/E (in brackets sigma_xy,max/E where there is no first
-drop); sigma*_yy/E; their ratio; gamma*; the drop over E and over the noise; sigma*_xy/E under 1 % and 5 %
+brackets the former D_Z/psi6 rule's letter where it differs, and D_Z per column; the headline sigma*_xy/E (^ where it
+is the glide peak; in brackets sigma_xy,max/E where there is no first drop), the first drop's sigma_xy/E; sigma*_yy/E; their ratio; gamma*; the drop over E and over the noise; sigma*_xy/E under 1 % and 5 %
 drop fractions; Z-bar at the start and end of the shear; the wall time per case and its relaxation + shear
 steps. Numbers to 3 significant digits, '–' where the quantity is undefined.
 """
@@ -13,7 +13,7 @@ import argparse
 import sys
 
 from .sweep.presets import DEFAULT_ALPHAS, DEFAULT_MUS
-from .sweep.results import read_results
+from .sweep.results import EVENT_GLIDE_PEAK, read_results
 
 CLASS_LETTER = {"glide": "G", "breakage": "B", "no-yield": "N"}
 
@@ -35,9 +35,18 @@ def _dz(r):
 
 
 def _sxy(r):
+    """The headline sigma*_xy/E, marked ^ where it is the glide peak (docs/analysis.md, "The headline sigma*")."""
     if r.get("sigma_xy_star_over_E") is not None:
-        return _g(r["sigma_xy_star_over_E"])
+        return _g(r["sigma_xy_star_over_E"]) + ("^" if r.get("yield_event") == EVENT_GLIDE_PEAK else "")
     return f"({_g(r.get('sigma_xy_max_over_E'))})"
+
+
+def _first_drop(r):
+    """The first drop's sigma_xy/E against the headline's: '1.29e-03 (-7.7 %)' where they differ."""
+    fd, head = r.get("sigma_xy_first_drop_over_E"), r.get("sigma_xy_star_over_E")
+    if fd is None or head is None or fd == head:
+        return _g(fd)
+    return f"{_g(fd)} ({100 * (fd / head - 1):+.1f} %)"
 
 
 def _drop(r):
@@ -53,7 +62,9 @@ TABLES = (
     ("class (G glide, B breakage, N no first drop) / defects made by the shear / v_d/(N_x v_w); (was X): the "
      "former D_Z/ψ6 rule's class", _class),
     ("D_Z: contact ends changed per lattice column (the former rule's measure)", _dz),
-    ("σ*_xy/E (first drop; in brackets the largest σ_xy/E when there is none)", _sxy),
+    ("σ*_xy/E (^: the glide peak, else the first drop; in brackets the largest σ_xy/E when there is none)", _sxy),
+    ("σ_xy/E at the first drop (0.2 % rule), and how far below the headline σ*_xy where they differ",
+     _first_drop),
     ("σ*_yy/E", lambda r: _g(r.get("sigma_yy_star_over_E"))),
     ("σ*_xy/σ*_yy", lambda r: _g(r.get("ratio"))),
     ("γ*", lambda r: _g(r.get("gamma_star"))),

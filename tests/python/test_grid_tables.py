@@ -27,3 +27,11 @@ def test_pivot():
     assert "| 0 | (0.002) |  |" in text           # no first drop: the largest sigma_xy
     assert "| 0.1 | 61 / 60000 | 61 / 60000 |" in text
     assert "1e-06 / 3e+02" in text
+
+
+def test_headline_event_is_marked_and_the_first_drop_shown_beside_it():
+    rows = [row(0.93, 0.1, sxy=1.1e-3, yield_event="glide peak", sigma_xy_first_drop_over_E=1.0e-3),
+            row(0.97, 0.1, cls="breakage", sxy=2e-3, yield_event="first drop", sigma_xy_first_drop_over_E=2e-3)]
+    text = grid_tables(rows, alphas=(0.93, 0.97), mus=(0.1,))
+    assert "| 0.1 | 0.0011^ | 0.002 |" in text                  # ^: the glide peak
+    assert "| 0.1 | 0.001 (-9.1 %) | 0.002 |" in text          # the first drop, 9.1 % below the peak
