@@ -32,9 +32,12 @@ def json_safe(obj):
 
 
 @functools.lru_cache(maxsize=None)
+@functools.lru_cache(maxsize=None)
 def source_digest():
     """sha256 (hex, first 16 digits) over the names and contents of the analysis package's .py files: a
-    derived file (summary.json) that records it is known stale once any analysis code changed."""
+    derived file (summary.json) that records it is known stale once any analysis code changed. Read once per
+    process: a long sweep whose sources are edited while it runs stamps the digest of the code it runs, not
+    that of the edited files (which would mark its summaries current for code that did not write them)."""
     pkg = Path(__file__).resolve().parent
     h = hashlib.sha256()
     for f in sorted(pkg.rglob("*.py")):
