@@ -67,7 +67,7 @@ FAST_DECK_SAMPLES = 25
 STEPPED_POST_YIELD = 5e-5
 # ... but a glide case's pass 2 runs on to resolve its headline event, the glide peak (analysis.yield_point.glide_peak:
 # a maximum that stands for 10 Peierls periods, 1.3e-3 of strain at the paper's size): at 0.02/s it came up to
-# 3.3e-3 after the first drop on the 19 glide cases at mu >= 0.03 (docs/reproduction.md, "The yield point");
+# 7.7e-3 after the first drop on the 19 glide cases at mu >= 0.03 (docs/reproduction.md, "The yield point");
 # the pass is still capped 0.01 past the fast first drop (second_pass.stepped_pass)
 STEPPED_GLIDE_POST_YIELD = 0.01
 # the relaxation's kinetic-energy bound: 10x the deck's 1e-7, 18-43 % fewer relaxation steps, sigma*_xy within
