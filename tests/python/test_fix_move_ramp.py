@@ -177,3 +177,32 @@ def test_defined_while_the_motion_is_under_way_is_refused(tmp_path):
     # at step 100 the start ramp has moved the wall: the positions then are not its reference
     expect_error(bare("0.01 0.002", before="run 100\n"), tmp_path,
                  ["Fix move/ramp w: defined at step 100", "no reference positions were read from a restart file"])
+
+
+def test_refused_resume_ends_cleanly_under_partitions(deck_runs, tmp_path):
+    """The same refusal in a sweep's partitioned launch (on_error next): each partition's case prints the error
+    and returns to the driver, and mpirun exits by itself, status 0 (regression: the refusal was a `quit`: this
+    launch then ended with status 1, and a `quit` in only one partition leaves mpirun hanging in MPI_Finalize)."""
+    import os
+    import subprocess
+    from analysis.lammps_run import plugin_path
+    from analysis.sweep.launch import launch_command, write_driver
+    from analysis.sweep.presets import DECK_MAIN
+    out = deck_runs["ramp"]
+    launches = []
+    for k in (1, 2):
+        work = tmp_path / f"case{k}"
+        work.mkdir()
+        shutil.copy(out / "shear_start.lmp", work)
+        variables = {n: str(v) for n, v in CASE.items()}
+        variables.update(wall_motion="stock", resume="yes", restart_file=str(out / "shear.4000.restart"),
+                         outdir=str(work), plugin=plugin_path())
+        launches.append(({"name": f"refused{k}", "deck": str(DECK_MAIN)}, variables))
+    driver = write_driver(tmp_path / "launch", launches)
+    proc = subprocess.run(launch_command(driver, 2, 2, 1), cwd=str(driver.parent), capture_output=True, text=True,
+                          timeout=120, env=dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1"))
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    for k in (1, 2):
+        log = (tmp_path / f"case{k}" / "log.lammps").read_text()
+        assert "this shear was started with wall_motion ramp" in log
+        assert not (tmp_path / f"case{k}" / "done.json").exists()
