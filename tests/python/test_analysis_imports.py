@@ -12,7 +12,8 @@ PKG = ROOT / "analysis"
 
 # the layers, lowest first; a module may import from its own layer and the layers below it
 LAYERS = {
-    "readers": ("atom_types", "files", "series", "dump", "lammps_log", "lammps_run", "force_law", "generator"),
+    "readers": ("atom_types", "files", "series", "dump", "lammps_log", "lammps_run", "force_law", "generator",
+                "deck_reference"),
     "measures": ("core", "hexatic", "defects", "defect_trace", "yield_point", "elastic_departure", "coordination",
                  "glide", "classify"),
     "results": ("case_summary", "sweep.presets", "sweep.cases", "sweep.launch", "sweep.results", "sweep.runner",

@@ -171,4 +171,4 @@ def test_resume_without_restart_file_is_rejected(tmp_path, resume):
     proc = run_case(tmp_path, check=False, Nx=10, Ny=6, resume=resume, restart_file=tmp_path / "missing.restart")
     out = proc.stdout + proc.stderr
     assert proc.returncode == 1 and "ERROR" in out and "missing.restart" in out, out[-1500:]
-    assert "deck variable restart_file" in out and f"does not exist (resume {resume})" in out
+    assert "deck variable restart_file" in out and "must be an existing file with resume yes or relaxed" in out

@@ -30,7 +30,7 @@ def run_redirected(tmp_path, **variables):
 def test_missing_restart_is_named_in_the_output_and_the_log(tmp_path):
     missing = tmp_path / "missing.restart"
     rc, out, log = run_redirected(tmp_path, resume="yes", restart_file=missing)
-    text = f"ERROR: deck variable restart_file = {missing} does not exist (resume yes)"
+    text = f"ERROR: deck variable restart_file = {missing} must be an existing file with resume yes or relaxed"
     assert rc != 0
     assert text in out, out[-2000:]
     assert text in log, log[-2000:]
