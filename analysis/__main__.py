@@ -25,6 +25,7 @@ COMMANDS = {
     "generator": "analysis.generator",
     "force-law": "analysis.force_law",
     "deck-reference": "analysis.deck_reference",
+    "cli-reference": "analysis.cli_reference",
 }
 
 
