@@ -24,8 +24,7 @@ COMMANDS = {
     "window-study": "analysis.window_study",
     "generator": "analysis.generator",
     "force-law": "analysis.force_law",
-    "deck-reference": "analysis.deck_reference",
-    "cli-reference": "analysis.cli_reference",
+    "reference": "analysis.reference_pages",
 }
 
 

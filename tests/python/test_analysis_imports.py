@@ -19,7 +19,7 @@ LAYERS = {
     "results": ("case_summary", "sweep.presets", "sweep.cases", "sweep.launch", "sweep.results", "sweep.runner",
                 "sweep.second_pass", "sweep.muc", "claims", "rate_study", "glide_study", "window_study", "grid_tables"),
     "figures": ("plots", "sweep_figures", "discs", "figures_paper", "animate"),
-    "cli": ("sweep.cli", "sweep.__main__", "__main__", "cli_reference"),
+    "cli": ("sweep.cli", "sweep.__main__", "__main__", "reference_pages"),
 }
 LEVEL = {m: k for k, names in enumerate(LAYERS.values()) for m in names}
 MAX_LINES = 400

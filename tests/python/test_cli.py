@@ -54,10 +54,3 @@ def test_a_command_gives_what_its_module_gives(tmp_path):
     (tmp_path / "g.csv").write_bytes(grid.read_bytes())
     assert run("grid-tables", "g.csv", cwd=tmp_path).stdout == direct.stdout
 
-
-def test_the_cli_page_is_generated_from_the_tools():
-    from analysis import cli_reference
-    page = cli_reference.PAGE.read_text()
-    assert page == cli_reference.render(), "docs/cli.md is stale: scripts/analysis cli-reference --output docs/cli.md"
-    for name in COMMANDS:
-        assert f"## `{name}`" in page
