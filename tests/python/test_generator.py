@@ -26,7 +26,6 @@ from analysis.generator import (box_bounds, build_atoms, data_density, lammps_ma
                                 target_mass, write_data)
 from analysis.lammps_run import DECK, run_script  # noqa: E402
 
-pytestmark = pytest.mark.lammps
 
 D, RHO = 1.0e-3, 1000.0
 CONFIG_DUMP = ("write_dump all custom ${outdir}/config.dump id type x y z radius mass vx vy omegaz "
@@ -148,6 +147,7 @@ def test_sites_match_the_spec(nx, ny, dislocation):
 
 @pytest.mark.parametrize("nx,ny,alpha,dislocation", [(20, 10, 0.93, True), (7, 6, 0.99, True),
                                                      (12, 8, 0.91, False), (5, 4, 0.8, True)])
+@pytest.mark.lammps
 def test_configuration_identical_to_plugin(tmp_path, nx, ny, alpha, dislocation):
     pdir, ddir = run_pair(tmp_path, nx, ny, alpha, dislocation)
     p, g = read_dump(pdir / "config.dump")[0], read_dump(ddir / "config.dump")[0]
@@ -174,6 +174,7 @@ def last_row_per_step(rows):
     return rows[keep]
 
 
+@pytest.mark.lammps
 def test_relaxation_series_agree(relaxed_pair):
     pdir, ddir = relaxed_pair
     a, b = last_row_per_step(np.loadtxt(pdir / "hiprec.txt")), last_row_per_step(np.loadtxt(ddir / "hiprec.txt"))
@@ -190,6 +191,7 @@ def test_relaxation_series_agree(relaxed_pair):
     assert abs(a[-1, 1]) < 1e-3 * abs(a[-1, 2])
 
 
+@pytest.mark.lammps
 def test_relaxed_states_agree(relaxed_pair):
     pdir, ddir = relaxed_pair
     p, g = read_dump(pdir / "final.dump")[0], read_dump(ddir / "final.dump")[0]

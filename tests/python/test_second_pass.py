@@ -27,7 +27,6 @@ from analysis.sweep.cli import parse_second_pass
 from analysis.sweep.second_pass import rate_rule_of_case, second_pass_case, shear_ramp_of_case, turn_start_strain
 from analysis.yield_point import find_yield, yield_rule_of_case
 
-pytestmark = pytest.mark.lammps
 
 PRESET = "tiny-stepped"
 STRESSES = ("sxy_top", "syy_top", "sxy_bot", "syy_bot")
@@ -53,6 +52,7 @@ def case_dirs():
     return [make_case("x", a, m, PRESET)["name"] for a in p["alphas"] for m in p["mus"]]
 
 
+@pytest.mark.lammps
 def test_second_pass_continues_the_first_from_a_checkpoint_before_the_turn(two_pass):
     out, _ = two_pass
     spec = PRESETS[PRESET]["second_pass"]
@@ -99,6 +99,7 @@ def test_second_pass_continues_the_first_from_a_checkpoint_before_the_turn(two_p
     assert compared >= 4     # rows compared before the turn, over both cases
 
 
+@pytest.mark.lammps
 def test_results_row_has_the_slow_first_drop_and_the_fast_class(two_pass):
     out, _ = two_pass
     rows = {r["case"]: r for r in read_results(out / "results.csv")}
@@ -119,6 +120,7 @@ def test_results_row_has_the_slow_first_drop_and_the_fast_class(two_pass):
         assert row["shear_steps"] == done1["shear_steps"] + done2["shear_steps"] - restart_step(v2["restart_file"])
 
 
+@pytest.mark.lammps
 def test_rerun_changes_nothing(two_pass):
     out, _ = two_pass
     stamps = {p: p.stat().st_mtime_ns for p in out.glob("*/**/done.json")}
@@ -183,6 +185,7 @@ def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_
     assert ctrl["variables"]["rate"] == "0.353" and ctrl["second_pass"]
 
 
+@pytest.mark.lammps
 def test_pass2_takes_the_rate_and_kappa_of_its_class(two_pass, tmp_path):
     """second_pass_case picks the spec's entry for the case's pass-1 class (a copy of a finished pass 1 without
     its pass 2), and gives no pass 2 to a class the spec leaves out."""
@@ -220,6 +223,7 @@ def test_pass2_takes_the_rate_and_kappa_of_its_class(two_pass, tmp_path):
     assert float(v["rate"]) == 0.125 and float(v["approach_strain"]) == pytest.approx(0.6 * gamma_fast, rel=1e-5)
 
 
+@pytest.mark.lammps
 def test_fast_deck_logs_its_rate_rule_also_when_the_rate_is_overridden(tmp_path):
     """in.fast.lmp's 'Rate rule:' line: v_core / (Nx sqrt(3) (Ny+1) alpha d / 2) to 6 digits, the deck's own
     rate by default and the same number under -var rate (a bad mu makes the deck return before any run)."""
@@ -269,6 +273,7 @@ def test_second_pass_option_changes_only_the_named_class():
         parse_second_pass(["glide=0.02:0.7"], "paper")
 
 
+@pytest.mark.lammps
 def test_pass2_at_the_deck_rate_without_its_log_line_is_a_named_error(two_pass, tmp_path):
     """A finished pass 1 without the fast deck's 'Rate rule:' line (the main deck's, or one run before the
     line existed) and a pass 2 at the deck's rate: the sweep stops with a message naming the case and the

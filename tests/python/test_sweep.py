@@ -24,7 +24,6 @@ from analysis.sweep.cases import is_finished  # noqa: E402
 from analysis.sweep.launch import layout, write_driver  # noqa: E402
 from analysis.sweep.results import CSV_COLUMNS, aggregate  # noqa: E402
 
-pytestmark = pytest.mark.lammps
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -51,6 +50,7 @@ def tiny(tmp_path_factory):
     return out, proc
 
 
+@pytest.mark.lammps
 def test_tiny_preset_runs_and_aggregates(tiny):
     out, proc = tiny
     p = presets.PRESETS["tiny"]
@@ -83,6 +83,7 @@ def test_tiny_preset_runs_and_aggregates(tiny):
     assert before == {n: (out / n / "done.json").stat().st_mtime_ns for n in names}
 
 
+@pytest.mark.lammps
 def test_figures_from_tiny(tiny):
     out, _ = tiny
     proc = cli("figures", "--out", out)
@@ -122,6 +123,7 @@ def _lmp_pids_in(work):
     return pids
 
 
+@pytest.mark.lammps
 def test_kill_mid_case_then_resume(tmp_path):
     out = tmp_path / "sweep"
     args = ["run", "--preset", "tiny", "--out", str(out), "--mus", "0.1", "0.3", "--set", "rate=0.1",
@@ -220,6 +222,7 @@ def test_kill_mid_case_then_resume(tmp_path):
         assert s["step"][0] == 0 and np.all(np.diff(s["step"]) <= 250 + 1)
 
 
+@pytest.mark.lammps
 def test_study_grid_controls_muc(tmp_path, tiny):
     """`study` on a copy of the tiny grid: the grid is reused (no launch), the control crystal runs, and
     mu_c is bisected to the preset's tolerance wherever the grid brackets it; study.json times each stage."""
@@ -248,6 +251,7 @@ def test_study_grid_controls_muc(tmp_path, tiny):
     assert bad.returncode != 0 and "defines no study" in bad.stderr
 
 
+@pytest.mark.lammps
 def test_summary_recomputed_when_analysis_code_changed(tmp_path, tiny):
     """A summary.json written by other analysis code (its analysis_digest differs) is not reused."""
     import shutil
@@ -267,6 +271,7 @@ def test_summary_recomputed_when_analysis_code_changed(tmp_path, tiny):
     assert summary_is_current(case)
 
 
+@pytest.mark.lammps
 def test_no_row_without_done_json(tmp_path, tiny):
     out, _ = tiny
     import shutil
@@ -279,6 +284,7 @@ def test_no_row_without_done_json(tmp_path, tiny):
     assert len(rows) == 3
 
 
+@pytest.mark.lammps
 def test_csv_write_is_atomic(tmp_path, tiny, monkeypatch):
     out, _ = tiny
     path, rows = aggregate(out, tmp_path / "results.csv")
@@ -467,6 +473,7 @@ def test_driver_files(tmp_path):
     assert presets.case_name(0.9, 0.0625, "no") == "a0.9_mu0.0625_nodisl"
 
 
+@pytest.mark.lammps
 def test_rejected_case_ends_cleanly_under_partitions(tmp_path):
     """A case the deck rejects (nu = 0.7) returns to the driver (on_error next): its partition goes on with
     the next case and mpirun exits by itself, status 0, with no watchdog (regression: with `quit` the other
@@ -499,6 +506,7 @@ def _interrupted_summary(case_dir):
     raise runner.SweepInterrupted("signal 15")
 
 
+@pytest.mark.lammps
 def test_signal_during_a_summary_stops_the_sweep(tmp_path, tiny, monkeypatch):
     """A SIGTERM that arrives while a finished case is summarised stops the sweep (SweepInterrupted), like one
     arriving anywhere else: before the fix the summary's error handler took it for a failed summary, the
