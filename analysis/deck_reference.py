@@ -19,7 +19,7 @@ UNIT_RE = re.compile(r"\[([^\]]+)\]")
 def deck_variables(path):
     """{name: (default, comment)} of a deck's index variables, in the deck's order."""
     out, last = {}, None
-    for line in Path(path).read_text().splitlines():
+    for line in Path(path).read_text(encoding="utf-8").splitlines():
         m = VARIABLE_RE.match(line)
         if m:
             last = m[1]
@@ -38,7 +38,7 @@ def deck_checks(path=CHECKS):
     """{name: [what the check requires, ...]} from check_params.lmp's messages, in order, without repeats; the
     finiteness check, which every number has, is left out ('${other}' references read as the other's name)."""
     out = {}
-    for name, rule in CHECK_RE.findall(Path(path).read_text()):
+    for name, rule in CHECK_RE.findall(Path(path).read_text(encoding="utf-8")):
         rule = re.sub(r"\$\{(\w+)\}", r"\1", re.sub(r" = \$\{\w+\}", "", rule))
         if rule == "is not a finite number":
             continue

@@ -7,7 +7,6 @@
 
 A reader never sees a half-written file: it sees the old file or the whole new one.
 """
-import functools
 import hashlib
 import json
 import math
@@ -31,18 +30,24 @@ def json_safe(obj):
     return obj
 
 
-@functools.lru_cache(maxsize=None)
-@functools.lru_cache(maxsize=None)
-def source_digest():
-    """sha256 (hex, first 16 digits) over the names and contents of the analysis package's .py files: a
-    derived file (summary.json) that records it is known stale once any analysis code changed. Read once per
-    process: a long sweep whose sources are edited while it runs stamps the digest of the code it runs, not
-    that of the edited files (which would mark its summaries current for code that did not write them)."""
+def _digest_of_sources():
     pkg = Path(__file__).resolve().parent
     h = hashlib.sha256()
     for f in sorted(pkg.rglob("*.py")):
         h.update(str(f.relative_to(pkg)).encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()[:16]
+
+
+# taken when the package is imported: the digest of the code this process runs (its forked workers inherit it),
+# not that of sources edited while a long sweep runs, which would mark summaries its old code wrote as current
+_SOURCE_DIGEST = _digest_of_sources()
+
+
+def source_digest():
+    """sha256 (hex, first 16 digits) over the names and contents of the analysis package's .py files, as they
+    were when this process imported the package: a derived file (summary.json) that records it is known stale
+    once any analysis code changed."""
+    return _SOURCE_DIGEST
 
 
 def write_text_atomic(text, path):
@@ -52,7 +57,7 @@ def write_text_atomic(text, path):
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "w") as fh:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())

@@ -133,7 +133,7 @@ def predicted_restitution(e, convention="paper", rtol=1e-12, atol=1e-15):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python3 -m analysis.force_law", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--e", type=float, action="append",
                    help="requested restitution coefficient (repeatable; default 0.3 0.6 0.9)")

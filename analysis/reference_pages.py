@@ -124,7 +124,7 @@ def main(argv=None):
     for page, render in PAGES.items():
         text, path = render(), DOCS / page
         if args.check:
-            if not path.exists() or path.read_text() != text:
+            if not path.exists() or path.read_text(encoding="utf-8") != text:
                 stale.append(page)
         else:
             write_text_atomic(text, path)

@@ -31,7 +31,8 @@ threshold: near 1, an earlier slip only just stayed under it, and the yield poin
 
 No drop found -> None ("no yield"); fewer than min_points (default 8) usable samples -> None as well.
 CLI:  /usr/bin/python3 -m analysis.yield_point runs/case [--drop-frac 0.05 ...]  (prints JSON: the first drop and
-the glide peak by the case's own rule, as its summary.json has them; a bare CSV gets the defaults below)
+the glide peak by the case's own rule, as its summary.json has them; a CSV outside a case directory, with no
+'Yield rule:' line in a log.lammps beside it, gets the defaults below)
 """
 import argparse
 import json
@@ -248,7 +249,7 @@ def yield_report(csv_path, Nx=None, Ny=None, **params):
         out["reason"] = (f"series too short ({n_ok} samples < min_points = {used['min_points']})"
                          if n_ok < max(used["min_points"], 3) else "no drop of sigma_xy beyond the threshold")
     peak = None
-    if Nx and Ny is not None and len(series):
+    if Nx is not None and Ny is not None and len(series):
         sxy, syy = wall_mean(series)
         peak = glide_peak(series["gamma"], sxy, syy, int(Nx), int(Ny), start=used["start"], after=used["after"])
     out["glide_peak"] = peak.as_dict() if peak else None
@@ -256,13 +257,17 @@ def yield_report(csv_path, Nx=None, Ny=None, **params):
 
 
 def case_report(path, **overrides):
-    """yield_report of a case (its directory, or its shear.csv) with the case's own rule (yield_rule_of_case;
-    DEFAULTS without a 'Yield rule:' line), the given non-None overrides on top, and its Nx, Ny from log.lammps:
-    the same first drop and glide peak as the case's summary.json."""
+    """yield_report of a case (its directory, or a shear.csv, whose directory is taken as its case) with the
+    case's own rule (yield_rule_of_case; DEFAULTS without a 'Yield rule:' line in that directory's log.lammps),
+    the given non-None overrides on top, and its Nx, Ny from log.lammps: the same first drop and glide peak as
+    the case's summary.json. A noise_k override drops the deck's absolute floor, which would replace it."""
     path = Path(path)
     case = path if path.is_dir() else path.parent
     csv_path = case / "shear.csv" if path.is_dir() else path
-    rule = dict(yield_rule_of_case(case), **{k: v for k, v in overrides.items() if v is not None})
+    rule = dict(yield_rule_of_case(case))
+    if overrides.get("noise_k") is not None and overrides.get("abs_threshold") is None:
+        rule.pop("abs_threshold", None)
+    rule.update({k: v for k, v in overrides.items() if v is not None})
     log = case / "log.lammps"
     p = deck_parameters(log) if log.exists() else {}
     out = yield_report(csv_path, Nx=p.get("Nx"), Ny=p.get("Ny"), **rule)
@@ -278,7 +283,8 @@ def main(argv=None):
     ap.add_argument("--drop-frac", type=float, default=None,
                     help=f"relative drop below the running maximum (default: the deck's, else {DEFAULTS['drop_frac']})")
     ap.add_argument("--noise-k", type=float, default=None,
-                    help=f"noise floor in units of the early-run noise estimate (default {DEFAULTS['noise_k']})")
+                    help=f"noise floor in units of the early-run noise estimate, instead of the deck's yield_floor "
+                         f"(default {DEFAULTS['noise_k']} where the deck has no floor)")
     ap.add_argument("--abs-threshold", type=float, default=None,
                     help="absolute floor in sigma/E, replacing noise_k*noise (default: the deck's yield_floor)")
     ap.add_argument("--min-drop-samples", type=int, default=None,

@@ -15,12 +15,12 @@ from lmp_helpers import deck_defaults
 
 @pytest.mark.parametrize("page", sorted(ref.PAGES))
 def test_the_page_is_current(page):
-    assert (ref.DOCS / page).read_text() == ref.PAGES[page](), f"docs/{page} is stale: scripts/analysis reference"
+    assert (ref.DOCS / page).read_text(encoding="utf-8") == ref.PAGES[page](), f"docs/{page} is stale: scripts/analysis reference"
 
 
 def test_every_deck_variable_with_its_default_and_meaning():
     main, fast = deck_variables(DECK), deck_variables(FAST)
-    page = (ref.DOCS / "deck-variables.md").read_text()
+    page = (ref.DOCS / "deck-variables.md").read_text(encoding="utf-8")
     rows = {m[1]: m[0] for m in re.finditer(r"^\| `(\w+)` \|.*$", page, re.M)}
     assert set(rows) == set(main) | set(fast)
     effective = deck_defaults()                       # the fast deck's own first, then the main deck's
@@ -41,16 +41,16 @@ def test_the_checks_are_read_from_check_params():
 
 
 def test_every_preset_and_command_is_listed():
-    presets = (ref.DOCS / "presets.md").read_text()
+    presets = (ref.DOCS / "presets.md").read_text(encoding="utf-8")
     assert all(f"## `{name}`" in presets for name in PRESETS)
     assert "`post_yield=0.01`" in presets                        # the glide pass 2 of paper-stepped
-    cli = (ref.DOCS / "cli.md").read_text()
+    cli = (ref.DOCS / "cli.md").read_text(encoding="utf-8")
     assert all(f"## `{name}`" in cli for name in COMMANDS)
 
 
 def test_check_names_a_stale_page(tmp_path, monkeypatch, capsys):
     for page in ref.PAGES:
-        (tmp_path / page).write_text((ref.DOCS / page).read_text())
+        (tmp_path / page).write_text((ref.DOCS / page).read_text(encoding="utf-8"))
     monkeypatch.setattr(ref, "DOCS", tmp_path)
     assert ref.main(["--check"]) == 0
     (tmp_path / "presets.md").write_text("old\n")

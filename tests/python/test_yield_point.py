@@ -283,4 +283,7 @@ def test_every_way_of_asking_gives_the_case_rule(tmp_path):
     cli = json.loads(proc.stdout)
     assert cli["yield"]["sxy"] == from_dir["yield"]["sxy"] and cli["glide_peak"] == from_dir["glide_peak"]
     assert case_report(tmp_path, drop_frac=0.05)["params"]["drop_frac"] == 0.05
+    # --noise-k replaces the deck's absolute floor (which would otherwise override it)
+    assert case_report(tmp_path)["params"]["abs_threshold"] == 1e-7
+    assert case_report(tmp_path, noise_k=20.0)["params"]["abs_threshold"] is None
     assert main([str(tmp_path / "nowhere")]) == 2
