@@ -55,6 +55,15 @@ class LammpsError(RuntimeError):
         self.returncode = returncode
 
 
+def lmp_env():
+    """The environment an lmp launch runs in: Open MPI may oversubscribe the cores, and LMP_PRELOAD (the
+    sanitizer runtimes a sanitized plugin needs, tests/check_sanitizers.sh) goes into LD_PRELOAD."""
+    env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
+    if os.environ.get("LMP_PRELOAD"):
+        env["LD_PRELOAD"] = os.environ["LMP_PRELOAD"]
+    return env
+
+
 def run_lammps(input_file, variables=None, nprocs=1, cwd=None, check=True, timeout=None, extra_args=()):
     """Run `lmp -in input_file -var k v ...` with the plugin path preset as variable 'plugin'.
 
@@ -67,10 +76,7 @@ def run_lammps(input_file, variables=None, nprocs=1, cwd=None, check=True, timeo
     cmd = [*mpi_prefix(nprocs), "stdbuf", "-oL", lmp_binary(), "-in", str(input_file), "-nocite", *extra_args]
     for key, value in vars_.items():
         cmd += ["-var", key, value]
-    env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
-    if os.environ.get("LMP_PRELOAD"):    # sanitizer runtimes for a sanitized plugin, for lmp only
-        env["LD_PRELOAD"] = os.environ["LMP_PRELOAD"]
-    proc = subprocess.run(cmd, cwd=str(cwd or ROOT), capture_output=True, text=True, timeout=timeout, env=env)
+    proc = subprocess.run(cmd, cwd=str(cwd or ROOT), capture_output=True, text=True, timeout=timeout, env=lmp_env())
     if check and proc.returncode != 0:
         out = proc.stdout + proc.stderr
         raise LammpsError(f"lmp exited {proc.returncode}: {' '.join(cmd)}\n{out[-3000:]}", out, proc.returncode)

@@ -115,7 +115,7 @@ def case_row(case_dir, **thresholds):
     (unless it found no first drop within its cap: then they stay the first pass's, at its rate); the class
     and the structure are the first pass's; wall time and shear steps are those of both passes."""
     s = ensure_summary(case_dir, **thresholds)
-    p, r, sw = s["parameters"], s["results"], s["sweep"]
+    p, sw = s["parameters"], s["sweep"]
     variables = (sw.get("case") or {}).get("variables", {})
 
     def par(key, cast=float):

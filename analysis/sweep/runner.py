@@ -11,6 +11,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from ..files import write_json_atomic, write_text_atomic
+from ..lammps_run import lmp_env
 from .cases import is_finished, prepare_case
 from .launch import layout, launch_command, write_driver
 from .results import ensure_summary
@@ -157,7 +158,7 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
             driver = write_driver(work, launch)
             cmd = launch_command(driver, nprocs, k, m, launcher)
             write_text_atomic(" ".join(cmd) + "\n", work / "command.txt")
-            env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
+            env = lmp_env()
             launches += 1
             if bar is not None:
                 bar.set_postfix_str(f"launch {launches}: {len(todo)} cases, {k}x{m}")

@@ -2,12 +2,12 @@
 ... > out.txt`, with no stdbuf. LAMMPS 29Sep2021 ends an error on one rank with MPI_Abort, which discards
 block-buffered stdout and log-file buffers; the plugin makes both line-buffered when it is loaded
 (lammps_plugin/dislocation_plugin.cpp), and the deck checks the restart file itself."""
-import os
+
 import subprocess
 
 import pytest
 
-from analysis.lammps_run import ROOT, lmp_binary, mpi_prefix, plugin_path
+from analysis.lammps_run import ROOT, lmp_binary, lmp_env, mpi_prefix, plugin_path
 
 pytestmark = pytest.mark.lammps
 
@@ -22,7 +22,7 @@ def run_redirected(tmp_path, **variables):
         cmd += ["-var", k, str(v)]
     with open(tmp_path / "out.txt", "w") as out, open(tmp_path / "err.txt", "w") as err:
         rc = subprocess.run(cmd, cwd=str(ROOT), stdout=out, stderr=err, timeout=120,
-                            env=dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")).returncode
+                            env=lmp_env()).returncode
     log = (case / "log.lammps").read_text() if (case / "log.lammps").exists() else ""
     return rc, (tmp_path / "out.txt").read_text(), log
 
@@ -46,7 +46,7 @@ def test_error_before_mpi_abort_reaches_the_output_and_the_log(tmp_path):
     cmd = [*mpi_prefix(2), lmp_binary(), "-in", str(script), "-nocite", "-log", "none"]
     with open(tmp_path / "out.txt", "w") as out:
         rc = subprocess.run(cmd, cwd=str(tmp_path), stdout=out, stderr=subprocess.DEVNULL, timeout=120,
-                            env=dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")).returncode
+                            env=lmp_env()).returncode
     assert rc != 0
     for text in ((tmp_path / "out.txt").read_text(), log.read_text()):
         assert "before the error" in text and "Cannot open restart file" in text, text[-2000:]

@@ -183,9 +183,8 @@ def test_refused_resume_ends_cleanly_under_partitions(deck_runs, tmp_path):
     """The same refusal in a sweep's partitioned launch (on_error next): each partition's case prints the error
     and returns to the driver, and mpirun exits by itself, status 0 (regression: the refusal was a `quit`: this
     launch then ended with status 1, and a `quit` in only one partition leaves mpirun hanging in MPI_Finalize)."""
-    import os
     import subprocess
-    from analysis.lammps_run import plugin_path
+    from analysis.lammps_run import lmp_env, plugin_path
     from analysis.sweep.launch import launch_command, write_driver
     from analysis.sweep.presets import DECK_MAIN
     out = deck_runs["ramp"]
@@ -200,7 +199,7 @@ def test_refused_resume_ends_cleanly_under_partitions(deck_runs, tmp_path):
         launches.append(({"name": f"refused{k}", "deck": str(DECK_MAIN)}, variables))
     driver = write_driver(tmp_path / "launch", launches)
     proc = subprocess.run(launch_command(driver, 2, 2, 1), cwd=str(driver.parent), capture_output=True, text=True,
-                          timeout=120, env=dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1"))
+                          timeout=120, env=lmp_env())
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     for k in (1, 2):
         log = (tmp_path / f"case{k}" / "log.lammps").read_text()

@@ -478,6 +478,7 @@ def test_rejected_case_ends_cleanly_under_partitions(tmp_path):
     """A case the deck rejects (nu = 0.7) returns to the driver (on_error next): its partition goes on with
     the next case and mpirun exits by itself, status 0, with no watchdog (regression: with `quit` the other
     partition finished and mpirun then hung in MPI_Finalize)."""
+    from analysis.lammps_run import lmp_env
     from analysis.sweep.cases import prepare_case
     from analysis.sweep.launch import launch_command
     from analysis.sweep.runner import failed_cases
@@ -490,7 +491,7 @@ def test_rejected_case_ends_cleanly_under_partitions(tmp_path):
     cmd = launch_command(driver, 2, 2, 1)
     t0 = time.time()
     proc = subprocess.run(cmd, cwd=str(work), capture_output=True, text=True, timeout=120,
-                          env=dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1"))
+                          env=lmp_env())
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     assert time.time() - t0 < 120
     assert all(is_finished(c["dir"]) for c in good)
