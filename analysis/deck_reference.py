@@ -5,7 +5,8 @@ analysis.reference_pages writes docs/deck-variables.md from them.
 import re
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from .lammps_run import ROOT
+
 DECK = ROOT / "inputs" / "in.dislocation.lmp"
 FAST = ROOT / "inputs" / "in.fast.lmp"
 CHECKS = ROOT / "inputs" / "include" / "check_params.lmp"

@@ -18,9 +18,9 @@ from pathlib import Path
 from .__main__ import COMMANDS
 from .deck_reference import CHECKS, DECK, FAST, UNIT_RE, deck_checks, deck_variables
 from .files import write_text_atomic
+from .lammps_run import ROOT
 from .sweep.presets import PRESETS
 
-ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 SWEEP_SUBCOMMANDS = ("run", "study", "aggregate", "figures", "muc", "table", "status")
 WIDTH = "100"   # argparse wraps at $COLUMNS: fixed, so the page does not depend on the terminal

@@ -264,14 +264,15 @@ def case_report(path, **overrides):
     path = Path(path)
     case = path if path.is_dir() else path.parent
     csv_path = case / "shear.csv" if path.is_dir() else path
-    rule = dict(yield_rule_of_case(case))
+    deck_rule = yield_rule_of_case(case)
+    rule = dict(deck_rule)
     if overrides.get("noise_k") is not None and overrides.get("abs_threshold") is None:
         rule.pop("abs_threshold", None)
     rule.update({k: v for k, v in overrides.items() if v is not None})
     log = case / "log.lammps"
     p = deck_parameters(log) if log.exists() else {}
     out = yield_report(csv_path, Nx=p.get("Nx"), Ny=p.get("Ny"), **rule)
-    out["rule_source"] = "deck" if yield_rule_of_case(case) else "defaults"
+    out["rule_source"] = "deck" if deck_rule else "defaults"
     return out
 
 
