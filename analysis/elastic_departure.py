@@ -1,14 +1,14 @@
 """Where a shear's sigma_xy(gamma) leaves its elastic line before the first drop.
 
 At the fast rate of a two-pass preset a breakage case's early slip (its first drop at the slow rate) only
-bends sigma_xy: on the 20 grid cases where pass 1 bent, the slow first drop came at or after the strain
-where it began to (docs/accuracy-vs-cost.md 5.19). The departure fraction is the first f >= start at which
-the slope of sigma_xy over gamma in [f, f + window] gamma_f, fitted by least squares, is below slope_frac
-times the slope over [ref[0], ref[1]] gamma_f (gamma_f: the first-drop strain), or above 1/slope_frac
-times it: then sigma_xy is not one elastic line (at alpha 0.99, mu 0.083 a staircase of slips, whose
-first drop at the slow rate came at 0.36 gamma_f), and no later turn is safe. The windows end at stop
-gamma_f: the last rows before a drop bend in every case. analysis.sweep.second_pass turns a breakage
-pass 2 to the slow rate before that fraction.
+bends sigma_xy: on the 20 grid cases where pass 1 bent, the slow first drop came at or after the strain where
+it began to (docs/notebook/2026-12-accuracy-vs-cost.md §5.19). The departure fraction is the first f >= start
+at which the slope of sigma_xy over gamma in [f, f + window] gamma_f, fitted by least squares, is below
+slope_frac times the slope over [ref[0], ref[1]] gamma_f (gamma_f: the first-drop strain), or above
+1/slope_frac times it: then sigma_xy is not one elastic line (at alpha 0.99, mu 0.083 a staircase of slips,
+whose first drop at the slow rate came at 0.36 gamma_f), and no later turn is safe. The windows end at stop
+gamma_f: the last rows before a drop bend in every case. analysis.sweep.second_pass turns a breakage pass 2 to
+the slow rate before that fraction.
 """
 import numpy as np
 

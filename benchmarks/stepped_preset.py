@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Benchmark: the `paper-stepped` sweep preset (two passes, docs/accuracy-vs-cost.md 5.12) case by case, its
-loop time and its sigma*_xy against plain shears of the same cases at the slow rate.
+"""Benchmark: the `paper-stepped` sweep preset (two passes, docs/notebook/2026-12-accuracy-vs-cost.md §5.12) case
+by case, its loop time and its sigma*_xy against plain shears of the same cases at the slow rate.
 
     /usr/bin/python3 benchmarks/stepped_preset.py --out runs/stepped --cases 0.93:0.1 0.97:0.5 ... \
         --reference runs/rate_ladder runs/rate_val [--np 2] [--set VAR=VALUE ...] [--no-run]

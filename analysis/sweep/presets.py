@@ -30,17 +30,17 @@ SMALL_MU_POST_YIELD = 5e-4
 # (analysis.window_study, docs/reproduction.md); the small-mu regimes' short shears give the reference class
 # on all 25 grid cases there (no defect made in any frame up to 0.13)
 CLASS_SHEAR = dict(shear_stop="strain", strain=REFERENCE_STRAIN)
-# the 'paper-stepped' preset at mu >= 0.03 (docs/accuracy-vs-cost.md 5.12): pass 1 at 5x the fast deck's rate
-# (class and fast first drop), a glide case's pass 2 rate-stepped to 0.02/s from kappa times the fast first-drop
-# strain (the slow first drops came at >= 0.79 of the fast one in the rate ladder, section 5.7)
+# the 'paper-stepped' preset at mu >= 0.03 (docs/notebook/2026-12-accuracy-vs-cost.md 5.12): pass 1 at 5x the fast
+# deck's rate (class and fast first drop), a glide case's pass 2 rate-stepped to 0.02/s from kappa times the fast
+# first-drop strain (the slow first drops came at >= 0.79 of the fast one in the rate ladder, section 5.7)
 STEPPED_FAST_RATE = 0.353
 STEPPED_SLOW_RATE = 0.02
 STEPPED_KAPPA = 0.7
 # a breakage case's pass 2: at 0.353/s its first drop is often not the early slip that ends the elastic rise at
 # slower rates (up to +82 % in sigma*_xy), and that slip came at 0.41-1.06 of the fast first-drop strain, so
 # pass 2 turns at 0.3 of it to the fast deck's own rate (the 'paper' preset's, 0.066-0.072/s): 5 % off that
-# rate moved two first drops by -12 % and +50 % (docs/accuracy-vs-cost.md 5.18). DECK_RATE as a pass-2 rate
-# means that rate: the fast deck's rule for the case, its 'Rate rule:' log line (inputs/in.fast.lmp).
+# rate moved two first drops by -12 % and +50 % (docs/notebook/2026-12-accuracy-vs-cost.md 5.18). DECK_RATE as a
+# pass-2 rate means that rate: the fast deck's rule for the case, its 'Rate rule:' log line (inputs/in.fast.lmp).
 STEPPED_BREAKAGE_RATE = DECK_RATE = "deck"
 STEPPED_BREAKAGE_KAPPA = 0.3
 # ... or later where pass 1 shows no early slip: an early slip bends pass 1's sigma_xy from about its strain on
@@ -48,11 +48,12 @@ STEPPED_BREAKAGE_KAPPA = 0.3
 # the fraction where the bend began; on the 5 where it did not, at 0.91-1.00 of gamma_f. So pass 2 turns at
 # 0.8 of that fraction, at least at 0.3, and at 0.8 where pass 1 does not bend: 56 % fewer steps at the
 # slow rate on the grid, and the `paper` sigma* to 0.46 % on the five breakage cases of its mu_c bisection
-# (docs/accuracy-vs-cost.md 5.19)
+# (docs/notebook/2026-12-accuracy-vs-cost.md 5.19)
 STEPPED_BREAKAGE_KAPPA_MAX = 0.8
 STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE = 0.8
 # the second pass looks for its first drop from this long [s] after the turn on: the turn sets the crystal
-# ringing, and at mu = 0.03 that ringing alone exceeded the rule's 0.2 % drop (docs/accuracy-vs-cost.md 5.12)
+# ringing, and at mu = 0.03 that ringing alone exceeded the rule's 0.2 % drop
+# (docs/notebook/2026-12-accuracy-vs-cost.md 5.12)
 STEPPED_SETTLE = 0.02
 # series rows per Peierls period in pass 1: 5 at 0.353/s is a row every 8 steps, as the fast deck's 25 at
 # 0.0706/s (25 would be a row, and every observable, every 2 steps: the shear's step 1.7x dearer); pass 2
@@ -62,8 +63,8 @@ STEPPED_FAST_SAMPLES = 5
 # regimes go back to
 FAST_DECK_SAMPLES = 25
 # pass 2 stops this much strain after its first drop: pass 1 gives the class, and the yield rule is causal
-# (the analysis finds the same first drop in a series that ends at the deck's detection, docs/accuracy-vs-cost.md
-# 5.14); about 10 series rows at 0.02/s
+# (the analysis finds the same first drop in a series that ends at the deck's detection, docs/notebook/
+# 2026-12-accuracy-vs-cost.md §5.14); about 10 series rows at 0.02/s
 STEPPED_POST_YIELD = 5e-5
 # ... but a glide case's pass 2 runs on to resolve its headline event, the glide peak (analysis.yield_point.glide_peak:
 # a maximum that stands for 10 Peierls periods, 1.3e-3 of strain at the paper's size): at 0.02/s it came up to
@@ -72,14 +73,14 @@ STEPPED_POST_YIELD = 5e-5
 STEPPED_GLIDE_POST_YIELD = 0.01
 # the relaxation's kinetic-energy bound: 10x the deck's 1e-7, 18-43 % fewer relaxation steps, sigma*_xy within
 # 0.16 % (glide) and 0.35 % (breakage) of the 1e-7 preset's on nine cases; 1e-5 put alpha 0.95, mu 0.05 at
-# +1.47 % (docs/accuracy-vs-cost.md 5.12, 5.14)
+# +1.47 % (docs/notebook/2026-12-accuracy-vs-cost.md 5.12, 5.14)
 STEPPED_RELAX_TOL_KE = 1e-6
 # its small-mu regimes keep the deck's own bound (inputs/in.dislocation.lmp), not validated at 1e-6 there
 DECK_RELAX_TOL_KE = 1e-7
 # ... and stop STEPPED_POST_YIELD after the first drop (nothing reads the rows after it: the class there is
 # glide with a margin of 10x on the classifier's thresholds), and at strain 0.003 where none comes at
 # mu <= 3e-3 (1.7x the latest first drop there, 0.0018; 24 Peierls periods): the same sigma*, gamma* and class
-# as 'paper' by construction, the series a prefix of its (docs/accuracy-vs-cost.md 5.20)
+# as 'paper' by construction, the series a prefix of its (docs/notebook/2026-12-accuracy-vs-cost.md 5.20)
 STEPPED_NO_YIELD_CAP = 0.003
 STEPPED_SMALL_MU_REGIMES = ((3e-3, SMALL_MU_RATE, STEPPED_NO_YIELD_CAP),) + SMALL_MU_REGIMES[1:]
 # a drag on the bulk (relax_damp, 1/s) from relax_damp_from steps into the relaxation on: the core has formed
@@ -87,8 +88,8 @@ STEPPED_SMALL_MU_REGIMES = ((3e-3, SMALL_MU_RATE, STEPPED_NO_YIELD_CAP),) + SMAL
 # drag removes; the rule then ends the relaxation at the deck's relax_min (10000) instead of 12 000-69 000
 # steps later. sigma*_xy is that of the undamped relaxation to 0.21 % on nine cases, a drag twice as strong
 # gives the same to 0.06 %, and where the undamped rule's ringing moved the first drop (1.7-11 %) the drag
-# gives a 300 000-step relaxation's to 0.05-2.3 % (docs/accuracy-vs-cost.md 5.17). From step 0 on it reached
-# another state (5.5).
+# gives a 300 000-step relaxation's to 0.05-2.3 % (docs/notebook/2026-12-accuracy-vs-cost.md 5.17). From step 0 on it
+# reached another state (5.5).
 STEPPED_RELAX_DAMP = 250.0
 STEPPED_RELAX_DAMP_FROM = 5000
 
@@ -175,8 +176,8 @@ PRESETS = {
     # STEPPED_BREAKAGE_RATE. The relaxation is damped from STEPPED_RELAX_DAMP_FROM steps on and stops at
     # STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
     # 'paper' (one pass, the deck's undamped relaxation, its bound and its sampling: tests/python/test_second_pass.py;
-    # the drag moved one of ten small-mu cases by -8 %, docs/accuracy-vs-cost.md 5.17), but for where the shear
-    # stops (STEPPED_POST_YIELD after the first drop, STEPPED_NO_YIELD_CAP without one).
+    # the drag moved one of ten small-mu cases by -8 %, docs/notebook/2026-12-accuracy-vs-cost.md 5.17), but for where
+    # the shear stops (STEPPED_POST_YIELD after the first drop, STEPPED_NO_YIELD_CAP without one).
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=STEPPED_RELAX_TOL_KE,
