@@ -10,7 +10,7 @@ summary.json:
   case        the directory
   analysis_digest  analysis.files.source_digest() of the code that wrote it (analysis.sweep recomputes a
               summary whose digest differs from the current code's)
-  done        done.json as written by the deck (relax_steps, shear_steps, shear_start_step)
+  done        done.json as written by the deck (status, relax_steps, shear_steps, final_strain, inertial_number)
   parameters  values read back from log.lammps (analysis.lammps_log.deck_parameters), each only when
               its fully substituted command line is found (Nx Ny alpha d rho dislocation E e nu mu damping dt skin out_every relax_steps
               shear_steps rate strain snap_strain H natoms); missing ones are left out, and
@@ -80,11 +80,9 @@ def summarize(case_dir, **yield_params):
         raise IncompleteCase(f"{case}: done.json status is {done.get('status')!r}, not 'complete'")
     params = deck_parameters(case / "log.lammps") if (case / "log.lammps").exists() else {}
     # done.json (written by the deck itself) is the authority on the step counts
-    for key in ("relax_steps", "shear_start_step", "shear_end_step", "shear_steps"):
+    for key in ("relax_steps", "shear_steps"):
         if isinstance(done.get(key), (int, float)):
             params[key] = int(done[key])
-    if "shear_steps" not in params and "shear_end_step" in params and "shear_start_step" in params:
-        params["shear_steps"] = params["shear_end_step"] - params["shear_start_step"]
     relax = read_series(case / "relax.csv") if (case / "relax.csv").exists() else None
     shear = read_series(case / "shear.csv")
     # the deck's own yield rule (its 'Yield rule:' log line), unless parameters are given explicitly

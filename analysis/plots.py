@@ -1,6 +1,7 @@
 """Pictures of a case (PNG, matplotlib Agg backend).
 
-    plot_series(shear_csv_series, out_png, yield_point=...)   sigma_xy/E, sigma_yy/E, Zbar against gamma
+    plot_series(shear_csv_series, out_png, yield_point=..., peak=...)   sigma_xy/E, sigma_yy/E, Zbar against
+                                                              gamma, the first drop and the glide peak marked
     plot_snapshot(frame, out_png, title=...)                  particles as true-radius circles (Fig. 1b/2a
                                                               style): 6 contacts yellow, fewer red, more
                                                               blue, walls grey, the core marked with ⊥
@@ -26,16 +27,17 @@ from matplotlib.patches import Patch  # noqa: E402
 from .core import BULK_TYPES, find_core  # noqa: E402
 from .dump import read_dump  # noqa: E402
 from .series import gamma_at_step, read_series, wall_mean  # noqa: E402
-from .yield_point import yield_from_series, yield_rule_of_case  # noqa: E402
+from .yield_point import case_report, yield_from_series  # noqa: E402
 
 COLOURS = {"six": "#f5d000", "fewer": "#d62728", "more": "#1f5fd6", "wall": "#9a9a9a"}
 MM = 1.0e3  # plots are in mm (the dumps are SI)
 
 
-def plot_series(series, out_png, yield_point="auto", title=None):
+def plot_series(series, out_png, yield_point="auto", title=None, peak=None):
     """Three panels against gamma: sigma_xy/E and sigma_yy/E (top wall, bottom wall, mean) and Zbar,
-    with the yield point (find_yield on the wall mean) marked. yield_point: 'auto', None or a YieldPoint.
-    Returns the YieldPoint used (or None)."""
+    with the first drop (find_yield on the wall mean) marked. yield_point: 'auto', None or a YieldPoint.
+    peak: the glide peak ({'gamma', 'sxy', ...}, yield_point.glide_peak), marked too where given: the headline
+    sigma* of a case that glides (docs/analysis.md). Returns the YieldPoint used (or None)."""
     if isinstance(yield_point, str) and yield_point == "auto":
         yield_point = yield_from_series(series) if len(series) else None
     g = np.asarray(series["gamma"], float)
@@ -59,13 +61,17 @@ def plot_series(series, out_png, yield_point="auto", title=None):
         for ax in axes:
             ax.axvline(yield_point.gamma, color="tab:red", lw=1.0, ls="--")
         axes[0].plot([yield_point.gamma], [yield_point.sxy], "o", ms=8, mfc="none", mec="tab:red", mew=2,
-                     label=(rf"yield: $\gamma^*$ = {yield_point.gamma:.4g}, "
-                            rf"$\sigma^*_{{xy}}/E$ = {yield_point.sxy:.3g}"))
+                     label=(rf"first drop: $\gamma$ = {yield_point.gamma:.4g}, "
+                            rf"$\sigma_{{xy}}/E$ = {yield_point.sxy:.3g}"))
         if np.isfinite(yield_point.syy):
             axes[1].plot([yield_point.gamma], [yield_point.syy], "o", ms=8, mfc="none", mec="tab:red", mew=2,
-                         label=rf"at yield: $\sigma^*_{{yy}}/E$ = {yield_point.syy:.3g}")
+                         label=rf"at the first drop: $\sigma_{{yy}}/E$ = {yield_point.syy:.3g}")
     else:
         axes[0].plot([], [], " ", label="no yield (no first drop found)")
+    if peak is not None:
+        axes[0].plot([peak["gamma"]], [peak["sxy"]], "^", ms=9, mfc="none", mec="tab:purple", mew=2,
+                     label=(rf"glide peak: $\gamma$ = {peak['gamma']:.4g}, "
+                            rf"$\sigma_{{xy}}/E$ = {peak['sxy']:.3g}"))
     for ax in axes:
         ax.legend(fontsize=8, loc="best")
     axes[0].set_title(title or "shear: wall stresses and coordination")
@@ -151,9 +157,11 @@ def case_plots(case_dir, all_frames=False):
     if (case / "shear.csv").exists():
         series = read_series(case / "shear.csv")
         if len(series):
-            # the yield point under the case's own rule, as in its summary.json
-            yp = yield_from_series(series, **yield_rule_of_case(case))
-            plot_series(series, case / "series.png", yield_point=yp, title=f"{case.name}: shear")
+            # the first drop under the case's own rule and the glide peak, as in its summary.json
+            report = case_report(case)
+            yp = yield_from_series(series, **report["params"])
+            plot_series(series, case / "series.png", yield_point=yp, title=f"{case.name}: shear",
+                        peak=report["glide_peak"])
             written["series"] = case / "series.png"
     if (case / "relaxed.dump").exists():
         frames = read_dump(case / "relaxed.dump")

@@ -2,7 +2,8 @@
 
 Columns (inputs/include/relax.lmp, shear.lmp): step,time,gamma,sxy_top,syy_top,sxy_bot,syy_bot,Zbar,ke,
 core_x,core_n. Stresses are already divided by E (compute stress/wall ... modulus E). `time` is step*dt counted
-from the start of the relaxation; `gamma` is 0 during relaxation and rate*(t - t0) from the start of shear.
+from the start of each phase (0 at the first row of relax.csv and of shear.csv); `gamma` is 0 during
+relaxation and rate*(t - t0) from the start of shear.
 core_x (m, unwrapped across the periodic box) and core_n (defect particles in the interface band) come from
 compute dislocation/core; core_x is NaN where core_n is 0 (no core). CSVs written before those two columns
 existed are still read: the missing optional columns come back filled with NaN.

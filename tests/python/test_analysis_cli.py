@@ -96,3 +96,19 @@ def test_generator_cli_bad_arguments(tmp_path):
     proc = cli("generator", "--Nx", "20", "--Ny", "9", "--alpha", "0.93", "-o", tmp_path / "x.data")
     assert proc.returncode != 0 and "Ny" in proc.stderr
     assert not (tmp_path / "x.data").exists()
+
+
+def test_summary_keys_are_on_the_output_files_page(case):
+    """Every top-level key of the tiny case's summary.json, and every key of its 'results', has a row in the
+    summary.json section of docs/output-files.md (top-level table, then the results table)."""
+    from test_output_files_page import section_tables
+    proc = cli("case_summary", case)
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((case / "summary.json").read_text())
+    tables = section_tables()["summary.json"]
+    assert len(tables) == 2, f"docs/output-files.md, summary.json: {len(tables)} tables, expected 2"
+    top, results = tables
+    missing_top = [k for k in summary if k not in top]
+    missing_results = [k for k in summary["results"] if k not in results]
+    assert not missing_top, f"summary.json top-level keys missing from docs/output-files.md: {missing_top}"
+    assert not missing_results, f"summary.json results keys missing from docs/output-files.md: {missing_results}"
