@@ -16,6 +16,7 @@
 #include "fix_move_ramp.h"
 #include "fix_nve_sphere_2d.h"
 #include "fix_stress_wall_store.h"
+#include "fix_yield_drop.h"
 #include "pair_granular_hmt.h"
 
 using namespace LAMMPS_NS;
@@ -84,6 +85,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       (void *) &fix_creator<FixMoveRamp>);
   add(reg, lmp, handle, "fix", "nve/sphere/2d", "in-plane velocity-Verlet for spheres in 2d (x, y, omega_z)",
       (void *) &fix_creator<FixNVESphere2D>);
+  add(reg, lmp, handle, "fix", "yield/drop", "the decks' yield stop rule, its state kept in restart files",
+      (void *) &fix_creator<FixYieldDrop>);
   add(reg, lmp, handle, "fix", "STRESS/WALL/STORE", "internal: wall forces for compute stress/wall",
       (void *) &fix_creator<FixStressWallStore>);
   add(reg, lmp, handle, "compute", "coord/mean", "contacts per particle and their group mean",

@@ -60,3 +60,32 @@ def test_one_and_two_ranks_give_the_same_shear_response(uninterrupted, tmp_path)
     # summation order differs across ranks; round-off grows but stays far below the signal
     assert abs(mean1.max() - mean2.max()) <= 1e-6 * mean1.max()
     assert np.abs(mean1 - mean2).max() <= 1e-5 * mean1.max()
+
+
+YIELD_CASE = dict(Nx=40, Ny=16, alpha=0.93, mu=0.1, rate=1.0, pair="granular/hmt", relax_stop="converged",
+                  relax_steps=20000, relax_min=2000, shear_ramp=0.005, shear_stop="yield", post_yield=0.02,
+                  out_every=22, restart_every=1000)
+
+
+@pytest.mark.parametrize("where", ["before", "after"])
+def test_a_shear_resumed_around_its_first_drop_stops_where_the_uninterrupted_one_does(tmp_path, where):
+    """shear_stop yield: fix yield/drop keeps the rule's state in the checkpoints, so a shear resumed before its
+    first drop finds the same drop, and one resumed after it (inside the post_yield window) runs only to the end
+    of that window, not on to the strain cap (which it did while the rule's history was lost on resume)."""
+    import json
+    import re
+    full = tmp_path / "full"
+    run_case(full, **YIELD_CASE)
+    done = json.loads((full / "done.json").read_text())
+    drop = int(re.search(r"stop_after_yield met on step (\d+)", (full / "log.lammps").read_text())[1])
+    steps = sorted(int(p.name.split(".")[1]) for p in full.glob("shear.*.restart"))
+    checkpoint = max(s for s in steps if s < drop) if where == "before" else min(s for s in steps if s > drop)
+    assert checkpoint < done["shear_steps"], (checkpoint, done)
+    resumed = tmp_path / "resumed"
+    shutil.copytree(full, resumed)
+    (resumed / "done.json").unlink()
+    run_case(resumed, resume="yes", restart_file=resumed / f"shear.{checkpoint}.restart", **YIELD_CASE)
+    again = json.loads((resumed / "done.json").read_text())
+    assert again["shear_steps"] == done["shear_steps"] and again["final_strain"] == done["final_strain"], (again, done)
+    if where == "before":   # the resumed run's own halt (the log is appended to) is on the drop's step
+        assert re.findall(r"stop_after_yield met on step (\d+)", (resumed / "log.lammps").read_text())[-1] == str(drop)

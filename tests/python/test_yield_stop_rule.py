@@ -1,4 +1,5 @@
-"""The deck's stop rule (inputs/include/yield_stop.lmp) and analysis.yield_point.find_yield are one rule.
+"""The deck's stop rule (inputs/include/yield_stop.lmp, fix yield/drop) and analysis.yield_point.find_yield are
+one rule.
 
 LAMMPS runs the include file itself on synthetic wall stresses sigma_xy(gamma) given as formulas (one atom,
 nothing else simulated); the same formulas are evaluated with numpy at the same samples and fed to
@@ -46,7 +47,8 @@ SERIES = {
 def deck_stop(tmp_path, expr, nsteps, offset=1.0e-6):
     """Step at which yield_stop.lmp halts the run on this series (None: it ran to the end)."""
     lmp_expr = re.sub(r"\bg\b", "v_g", expr.replace("**", "^"))
-    script = f"""units lj
+    script = f"""plugin load ${{plugin}}
+units lj
 dimension 2
 atom_style atomic
 region box block 0 1 0 1 -0.5 0.5
