@@ -23,6 +23,7 @@ summary.json:
 """
 import argparse
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -39,6 +40,17 @@ PARAMETERS = ("Nx", "Ny", "alpha", "d", "rho", "dislocation", "E", "e", "nu", "m
 
 class IncompleteCase(RuntimeError):
     pass
+
+
+# LAMMPS's note at the first run after read_restart when no fix took a restart file's per-atom data back
+LOST_HISTORY = re.compile(r"^Unused restart file peratom fix info:\n(?:  fix style: .*\n)*?"
+                          r"  fix style: NEIGH_HISTORY, fix ID: (\S+)", re.M)
+
+
+def lost_history(log_text):
+    """The ID of a restart file's contact history that a resumed run did not read back (None if none)."""
+    m = LOST_HISTORY.search(log_text)
+    return m[1] if m else None
 
 
 def _series_end(series):
@@ -78,6 +90,15 @@ def summarize(case_dir, **yield_params):
     done = json.loads(done_path.read_text())
     if done.get("status") != "complete":
         raise IncompleteCase(f"{case}: done.json status is {done.get('status')!r}, not 'complete'")
+    lost = lost_history((case / "log.lammps").read_text(errors="replace")) if (case / "log.lammps").exists() else None
+    if lost:
+        # stock pair granular of LAMMPS 2023+ names its history fix after its instance number in the process,
+        # so a case resumed as another instance (another place in a sweep partition's list) starts its resumed
+        # part without contact history: at mu > 0 that shear is not the case's
+        raise IncompleteCase(f"{case}: a resumed run did not read its restart file's contact history back (fix "
+                             f"{lost}, 'Unused restart file peratom fix info' in log.lammps): the shear after the "
+                             "resume is not this case's; rerun it from scratch, or run it with -var pair "
+                             "granular/hmt, which reads the file's history under any fix ID")
     params = deck_parameters(case / "log.lammps") if (case / "log.lammps").exists() else {}
     # done.json (written by the deck itself) is the authority on the step counts
     for key in ("relax_steps", "shear_steps"):

@@ -5,6 +5,7 @@ import re
 import shutil
 import subprocess
 import tempfile
+import time
 from pathlib import Path
 
 from ..files import write_json_atomic
@@ -12,6 +13,8 @@ from ..lammps_run import lmp_binary, plugin_path
 
 # a case's rate-stepped second pass lives in this subdirectory of the case (analysis.sweep.second_pass)
 PASS2_DIR = "pass2"
+# where prepare_case moves an unfinished case directory that holds another case's variables
+MOVED_ASIDE = ".moved_aside"
 
 
 def read_done(case_dir):
@@ -64,8 +67,13 @@ def prepare_case(case, log=print):
         except (OSError, ValueError):
             pass
         if old is not None and old.get("variables") != case["variables"]:
-            raise SystemExit(f"sweep: {cdir} holds a case with other variables ({old.get('variables')}); "
-                             "use another --out or remove it")
+            # an unfinished case of another preset or --set: kept, out of the sweep's way (case_dirs skips it)
+            aside = cdir.parent / MOVED_ASIDE / f"{cdir.name}.{time.strftime('%Y%m%dT%H%M%S')}"
+            aside.parent.mkdir(exist_ok=True)
+            cdir.rename(aside)
+            log(f"sweep: {case['name']}: its directory held an unfinished case with other variables "
+                f"({old.get('variables')}); moved aside to {aside}")
+            return prepare_case(case, log=log)
         restarts = sorted(cdir.glob("shear.*.restart"), key=restart_step, reverse=True)
         chosen = None
         if (cdir / "shear_start.lmp").exists() and (cdir / "relax.csv").exists():

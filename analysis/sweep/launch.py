@@ -70,15 +70,15 @@ def write_driver(work, launches):
 
 
 def layout(nprocs, partitions, ncases):
-    """(K partitions, M ranks each): K divides nprocs, K <= ncases (uloop needs a case per partition)."""
+    """(K partitions, M ranks each) of a launch: M = nprocs / partitions always, so a case runs on the same
+    number of ranks in every launch (a case resumed in a launch with fewer cases left would otherwise get more
+    ranks, and its trajectory would part from the uninterrupted one in the last bits); K = min(partitions,
+    ncases), since uloop needs a case per partition. The launch then uses K*M of the nprocs ranks."""
     if nprocs < 1 or partitions < 1:
         raise ValueError("--np and --partitions must be >= 1")
     if nprocs % partitions:
         raise ValueError(f"--np {nprocs} is not a multiple of --partitions {partitions}")
-    k = min(partitions, ncases)
-    while nprocs % k:
-        k -= 1
-    return k, nprocs // k
+    return min(partitions, ncases), nprocs // partitions
 
 
 def launch_command(driver, nprocs, k, m, launcher=None):

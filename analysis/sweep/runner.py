@@ -156,7 +156,7 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
                     list(work.glob("tmp.lammps.variable*")):
                 f.unlink()
             driver = write_driver(work, launch)
-            cmd = launch_command(driver, nprocs, k, m, launcher)
+            cmd = launch_command(driver, k * m, k, m, launcher)
             write_text_atomic(" ".join(cmd) + "\n", work / "command.txt")
             env = lmp_env()
             launches += 1

@@ -465,7 +465,7 @@ def test_driver_files(tmp_path):
     write_driver(tmp_path / "work", launch)
     assert link.resolve() == (ROOT / "inputs").resolve()
     assert layout(2, 2, 5) == (2, 1)
-    assert layout(2, 2, 1) == (1, 2)
+    assert layout(2, 2, 1) == (1, 1)      # a case keeps its ranks when fewer cases are left
     assert layout(4, 2, 9) == (2, 2)
     with pytest.raises(ValueError):
         layout(3, 2, 4)
