@@ -23,4 +23,4 @@ cd "$PROJECT_ROOT"
 /usr/bin/python3 -m pytest -q -p no:cacheprovider "$@" \
   tests/python/test_fix_dislocation_lattice.py tests/python/test_compute_coord_mean.py \
   tests/python/test_compute_stress_wall.py tests/python/test_pair_granular_hmt.py \
-  tests/python/test_fix_move_ramp.py
+  tests/python/test_fix_move_ramp.py tests/python/test_fix_yield_drop.py
