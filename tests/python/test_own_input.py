@@ -21,7 +21,7 @@ def page_deck():
 def thermo_blocks(out):
     """The thermo rows of each run: lists of (step, sxy_top, syy_top, Zbar, core_x, core_n)."""
     runs = []
-    for block in re.findall(r"^\s+Step .*?\n(.*?)^Loop time", out, re.M | re.S):
+    for block in re.findall(r"^\s*Step .*?\n(.*?)^Loop time", out, re.M | re.S):   # 2021: no indent
         runs.append([tuple(float(v) for v in line.split()) for line in block.strip().splitlines()])
     return runs
 
