@@ -14,10 +14,19 @@ DECK = ROOT / "inputs" / "in.dislocation.lmp"
 RELEASES = ROOT / "scripts" / "lammps-releases"
 
 
+def _release_rows():
+    return [line.split() for line in RELEASES.read_text().splitlines() if line.strip() and not line.startswith("#")]
+
+
+def default_release():
+    """The first release of scripts/lammps-releases, the one used when LAMMPS_RELEASE is unset."""
+    return _release_rows()[0][0]
+
+
 def release_dirs(release=None):
     """(deps, plugin build) directories of a LAMMPS release of scripts/lammps-releases: release, else
     LAMMPS_RELEASE, else the first (the default)."""
-    rows = [line.split() for line in RELEASES.read_text().splitlines() if line.strip() and not line.startswith("#")]
+    rows = _release_rows()
     release = release or os.environ.get("LAMMPS_RELEASE") or rows[0][0]
     for name, deps, build in rows:
         if name == release:

@@ -17,7 +17,7 @@ import time
 
 import pytest
 
-from analysis.lammps_run import ROOT, lmp_env, release_dirs
+from analysis.lammps_run import ROOT, default_release, lmp_env, release_dirs
 
 pytestmark = pytest.mark.lammps
 
@@ -33,10 +33,8 @@ DEPENDS_ON_RUN = {"wall_time_s"}
 
 
 def default_release_only():
-    rows = [line.split() for line in (ROOT / "scripts" / "lammps-releases").read_text().splitlines()
-            if line.strip() and not line.startswith("#")]
-    if release_dirs() != release_dirs(rows[0][0]):
-        pytest.skip(f"the SLURM path is tested on the default release {rows[0][0]} only")
+    if release_dirs() != release_dirs(default_release()):
+        pytest.skip(f"the SLURM path is tested on the default release {default_release()} only")
 
 
 @pytest.fixture(scope="module")
