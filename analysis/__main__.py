@@ -2,7 +2,7 @@
 Debian's /usr/bin/python3 from any working directory).
 
 Each command is a module's own command line, imported only when called; `python3 -m analysis COMMAND --help`
-shows its options. The module entry points (`python3 -m analysis.yield_point ...`) work as before.
+shows its options. The module entry points (`python3 -m analysis yield ...`) work as before.
 """
 import importlib
 import importlib.util
@@ -11,20 +11,20 @@ import sys
 # command -> module whose main(argv) it runs; the one list of the tools (tests/python/test_analysis_cli.py
 # checks that every module with a main() is here)
 COMMANDS = {
-    "sweep": "analysis.sweep.cli",
-    "summary": "analysis.case_summary",
-    "yield": "analysis.yield_point",
-    "plots": "analysis.plots",
-    "animate": "analysis.animate",
-    "figures": "analysis.figures_paper",
-    "claims": "analysis.claims",
-    "grid-tables": "analysis.grid_tables",
-    "rate-study": "analysis.rate_study",
-    "glide-study": "analysis.glide_study",
-    "window-study": "analysis.window_study",
-    "generator": "analysis.generator",
-    "force-law": "analysis.force_law",
-    "reference": "analysis.reference_pages",
+    "sweep": "analysis.cli.sweep",
+    "summary": "analysis.results.case_summary",
+    "yield": "analysis.measures.yield_point",
+    "plots": "analysis.figures.case",
+    "animate": "analysis.figures.animate",
+    "figures": "analysis.figures.paper",
+    "claims": "analysis.results.claims",
+    "grid-tables": "analysis.results.grid_tables",
+    "rate-study": "analysis.studies.rate",
+    "glide-study": "analysis.studies.glide",
+    "window-study": "analysis.studies.window",
+    "generator": "analysis.reference.generator",
+    "force-law": "analysis.reference.force_law",
+    "reference": "analysis.cli.reference_pages",
 }
 
 

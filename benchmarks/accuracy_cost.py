@@ -18,7 +18,7 @@ Base: rate 1 1/s, dt 8.9e-6 s, relax_stop steps with relax_steps 20000, shear_st
 0.005, and the series sampled every `--dgamma` strain (out_every = dgamma/(rate*dt), at least 10 steps) so that
 the sampling of the yield peak is the same for every rate and dt.
 
-Recorded per case: sigma*_xy/E, sigma*_yy/E, gamma* (analysis.yield_point: first drop of the wall-mean
+Recorded per case: sigma*_xy/E, sigma*_yy/E, gamma* (analysis.measures.yield_point: first drop of the wall-mean
 sigma_xy), Zbar at the end of the shear, relaxation and shear steps, the wall time and the CPU time
 (user+sys of the lmp processes, from os.wait4 / RUSAGE_CHILDREN of a worker process that runs one case at a
 time). The machine may be shared: CPU time is the cost measure, wall time is reported as seen.
@@ -43,8 +43,8 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis.lammps_log import read_runs  # noqa: E402
-from analysis.lammps_run import ROOT, run_case  # noqa: E402
+from analysis.io.lammps_log import read_runs  # noqa: E402
+from analysis.run.lammps_run import ROOT, run_case  # noqa: E402
 
 DT_PAPER = 8.9e-6
 REGIMES = {"glide": dict(alpha=0.93, mu=0.1), "breakage": dict(alpha=0.97, mu=0.5)}
@@ -125,8 +125,8 @@ def parse_log(path):
 
 def run_one(case, outroot, nprocs, rerun):
     """Run one case in this (worker) process and measure it; returns the result row (dict)."""
-    from analysis.series import read_series
-    from analysis.yield_point import yield_from_series
+    from analysis.io.series import read_series
+    from analysis.measures.yield_point import yield_from_series
     outdir = Path(outroot) / "cases" / case["name"]
     meta_path = outdir / "meta.json"
     if not rerun and meta_path.exists() and (outdir / "done.json").exists():
@@ -257,8 +257,8 @@ def tables(rows, fits):
 def sampling_table(rows, out, ks=(1, 2, 5, 10, 25, 50)):
     """Series sampling (out_every) as a post-hoc knob: sigma* from every k-th row of the reference-rate-1
     cases' shear.csv (what a k times larger out_every would have recorded; the stop rule aside)."""
-    from analysis.series import read_series
-    from analysis.yield_point import yield_from_series
+    from analysis.io.series import read_series
+    from analysis.measures.yield_point import yield_from_series
     lines = ["\n### Series sampling (post hoc: every k-th row of the base case's shear.csv)\n",
              "| regime | k | sampling d(gamma) | out_every at rate 1, dt 8.9e-6 | sigma*_xy/E | err vs k=1 | gamma* |",
              "|---|---|---|---|---|---|---|"]

@@ -21,7 +21,7 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis.lammps_run import run_script  # noqa: E402
+from analysis.run.lammps_run import run_script  # noqa: E402
 
 SCRIPT = """plugin load ${{plugin}}
 read_restart {restart}

@@ -19,8 +19,8 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis.grid_tables import grid_rows  # noqa: E402
-from analysis.sweep.results import read_results  # noqa: E402
+from analysis.results.grid_tables import grid_rows  # noqa: E402
+from analysis.results.sweep import read_results  # noqa: E402
 
 
 def deviation(value, ref):

@@ -33,8 +33,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis.lammps_log import runs  # noqa: E402
-from analysis.lammps_run import ROOT, run_case, run_script  # noqa: E402
+from analysis.io.lammps_log import runs  # noqa: E402
+from analysis.run.lammps_run import ROOT, run_case, run_script  # noqa: E402
 
 OUT_EVERY = 8          # the fast deck's sampling at the paper's size (25 rows per Peierls period)
 RATE = 0.0706          # the fast deck's rate at the paper's size [1/s]

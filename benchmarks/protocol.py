@@ -5,17 +5,17 @@
         [--configs ...] [--ladder DIR]
 
 Each case (glide: alpha 0.93, mu 0.1; breakage: alpha 0.97, mu 0.5; peierls: alpha 0.93, mu 0 at the
-paper's rate) runs with the `paper` preset's variables for its mu (analysis.sweep.presets), from the empty
+paper's rate) runs with the `paper` preset's variables for its mu (analysis.run.presets), from the empty
 box to the end of its shear, in each configuration:
 
   before      the preset as it was before issue #15: fix nve/sphere + enforce2d, 0.05 strain after the first
               drop at mu >= 0.03
   +inplane    fix nve/sphere/2d (exact)
-  +window     0.03 strain after the first drop (mu >= 0.03; analysis.window_study)
+  +window     0.03 strain after the first drop (mu >= 0.03; analysis.studies.window)
   +damped     relax_damp 250 1/s: a drag on the bulk during the relaxation (dropped: not in what follows)
   fast5       (not cumulative; the default at mu >= 0.03 with inplane and the window) the shear 5x faster,
               rate 5 x 0.52 m/s / (Nx H) (0.353 1/s at alpha 0.93), 5 series rows per Peierls period
-  stepped     fast5, then a second pass (analysis.rate_study stepping): fast5's relaxed crystal sheared at
+  stepped     fast5, then a second pass (analysis.studies.rate stepping): fast5's relaxed crystal sheared at
               0.353-like rates up to 0.7 x fast5's first-drop strain and at 0.02 1/s from there until its
               own first drop (inputs/include/approach.lmp). sigma* from the second pass, the class from
               fast5; the time is both passes'
@@ -24,7 +24,7 @@ box to the end of its shear, in each configuration:
 
 Reported per case and configuration: wall time (LAMMPS loop time, all runs), relaxation and shear steps,
 sigma*_xy/E, sigma*_yy/E, gamma* and the class, with sigma*_xy's and sigma*_yy's change against `before`, and
-with --ladder DIR (an analysis.rate_study output holding the case at 0.02 1/s) sigma*_xy's change against that
+with --ladder DIR (an analysis.studies.rate output holding the case at 0.02 1/s) sigma*_xy's change against that
 slow-rate reference. Results: OUT/protocol.md, OUT/protocol.json.
 """
 import argparse
@@ -34,12 +34,12 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis.lammps_log import deck_parameters, loop_time  # noqa: E402
-from analysis.rate_study import case_name, case_result  # noqa: E402
-from analysis.sweep.second_pass import stepped_pass  # noqa: E402
-from analysis.lammps_run import ROOT, run_lammps  # noqa: E402
-from analysis.sweep.presets import make_case  # noqa: E402
-from analysis.sweep.results import summarize_case  # noqa: E402
+from analysis.io.lammps_log import deck_parameters, loop_time  # noqa: E402
+from analysis.studies.rate import case_name, case_result  # noqa: E402
+from analysis.studies.second_pass import stepped_pass  # noqa: E402
+from analysis.run.lammps_run import ROOT, run_lammps  # noqa: E402
+from analysis.run.presets import make_case  # noqa: E402
+from analysis.results.sweep import summarize_case  # noqa: E402
 
 CASES = {"glide": (0.93, 0.1), "breakage": (0.97, 0.5), "peierls": (0.93, 0.0)}
 # cumulative: each configuration adds its variables to the previous one's
@@ -97,7 +97,7 @@ def run_stepped(case, first, args, out):
 
 
 def ladder_reference(ladder, case):
-    """sigma*_xy/E of the case sheared at SLOW_RATE in an analysis.rate_study output, or None."""
+    """sigma*_xy/E of the case sheared at SLOW_RATE in an analysis.studies.rate output, or None."""
     alpha, mu = CASES[case]
     res = case_result(Path(ladder) / case_name(alpha, mu, SLOW_RATE)) if ladder else None
     return res["yield"].sxy if res and res["yield"] else None
@@ -124,7 +124,7 @@ def main(argv=None):
     names = [c for c, _ in CONFIGS] + list(PASSES) + ["stepped"]
     ap.add_argument("--configs", nargs="+", choices=names, default=names,
                     help="configurations to run (each of CONFIGS still adds the earlier ones' settings)")
-    ap.add_argument("--ladder", help="analysis.rate_study output with the cases at 0.02 1/s (the reference)")
+    ap.add_argument("--ladder", help="analysis.studies.rate output with the cases at 0.02 1/s (the reference)")
     ap.add_argument("--fast-relax-tol-ke", type=float, help="relax_tol_ke of fast5 (and so of stepped)")
     ap.add_argument("--outdir", default=str(ROOT / "runs" / "protocol"))
     args = ap.parse_args(argv)

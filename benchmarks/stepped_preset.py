@@ -5,13 +5,13 @@ by case, its loop time and its sigma*_xy against plain shears of the same cases 
     /usr/bin/python3 benchmarks/stepped_preset.py --out runs/stepped --cases 0.93:0.1 0.97:0.5 ... \
         --reference runs/rate_ladder runs/rate_val [--np 2] [--set VAR=VALUE ...] [--no-run]
 
-Runs the cases (python3 -m analysis.sweep run --preset paper-stepped, one case at a time on one partition of
+Runs the cases (python3 -m analysis sweep run --preset paper-stepped, one case at a time on one partition of
 --np ranks), then prints a markdown table: class, the rate sigma* was measured at, relaxation and shear steps
 (both passes), the LAMMPS loop time of each pass and of the case (the sweep's summaries, run after each
 launch, are not in it), sigma*_xy/E and its error against the reference: the case sheared at the slow rate
-(a<alpha>_mu<mu>_r0.02) in the first of the --reference directories (analysis.rate_study outputs) that has it,
+(a<alpha>_mu<mu>_r0.02) in the first of the --reference directories (analysis.studies.rate outputs) that has it,
 and against the paper's rate where such a directory has that case's shear stepped from 0.353 to 1e-3 1/s
-(`analysis.rate_study stepping --fast 0.353 --slow 0.001 --kappa 0.7 --settle 0.02`). --set passes deck
+(`analysis.studies.rate stepping --fast 0.353 --slow 0.001 --kappa 0.7 --settle 0.02`). --set passes deck
 variables to the sweep (both passes).
 """
 import argparse
@@ -20,13 +20,13 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis.lammps_log import loop_time  # noqa: E402
-from analysis.lammps_run import ROOT  # noqa: E402
-from analysis.rate_study import PAPER_RATE, case_name as ladder_name, case_result, stepping_name  # noqa: E402
-from analysis.sweep.cases import PASS2_DIR  # noqa: E402
-from analysis.sweep.presets import (STEPPED_FAST_RATE, STEPPED_KAPPA, STEPPED_SETTLE, STEPPED_SLOW_RATE,  # noqa: E402
+from analysis.io.lammps_log import loop_time  # noqa: E402
+from analysis.run.lammps_run import ROOT  # noqa: E402
+from analysis.studies.rate import PAPER_RATE, case_name as ladder_name, case_result, stepping_name  # noqa: E402
+from analysis.run.cases import PASS2_DIR  # noqa: E402
+from analysis.run.presets import (STEPPED_FAST_RATE, STEPPED_KAPPA, STEPPED_SETTLE, STEPPED_SLOW_RATE,  # noqa: E402
                                     case_name)
-from analysis.sweep.results import read_results  # noqa: E402
+from analysis.results.sweep import read_results  # noqa: E402
 
 # the paper-rate reference: a shear stepped as the preset's pass 2, but to the paper's rate (rate study names)
 PAPER_STEPPING = dict(fast=STEPPED_FAST_RATE, kappa=STEPPED_KAPPA, settle=STEPPED_SETTLE)
@@ -48,7 +48,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=str(ROOT / "runs" / "stepped"))
     ap.add_argument("--cases", nargs="+", required=True, metavar="ALPHA:MU")
-    ap.add_argument("--reference", nargs="*", default=[], help="analysis.rate_study outputs with the slow cases")
+    ap.add_argument("--reference", nargs="*", default=[], help="analysis.studies.rate outputs with the slow cases")
     ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--set", action="append", default=[], metavar="VAR=VALUE", help="deck variable for both passes")
     ap.add_argument("--no-run", action="store_true", help="tabulate finished cases only")
@@ -56,7 +56,7 @@ def main(argv=None):
     cases = [tuple(float(x) for x in c.split(":")) for c in args.cases]
     if not args.no_run:
         for alpha, mu in cases:
-            subprocess.run([sys.executable, "-m", "analysis.sweep", "run", "--preset", "paper-stepped", "--out",
+            subprocess.run([sys.executable, "-m", "analysis", "sweep", "run", "--preset", "paper-stepped", "--out",
                             args.out, "--np", str(args.np), "--partitions", "1", "--no-progress", "--alphas",
                             str(alpha), "--mus", str(mu)] + [f"--set={kv}" for kv in args.set],
                            cwd=str(ROOT), check=True)

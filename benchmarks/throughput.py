@@ -28,8 +28,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis.lammps_log import runs  # noqa: E402
-from analysis.lammps_run import ROOT, run_case, run_script  # noqa: E402
+from analysis.io.lammps_log import runs  # noqa: E402
+from analysis.run.lammps_run import ROOT, run_case, run_script  # noqa: E402
 
 MATERIAL = dict(E=1.0e6, e=0.6, nu=0.45, mu=0.1, d=1.0e-3)
 HEAD = """plugin load ${plugin}

@@ -3,7 +3,7 @@
 
    The core is where the two crystals are out of registry: particles of the
    two rows next to the interface lose contacts there. The rule (the same as
-   analysis/core.py, which is its reference):
+   analysis/measures/core.py, which is its reference):
 
    1. defect particles: atoms of the group whose contact number (a per-atom
       vector of another compute, normally coord/mean), rounded, differs from

@@ -4,12 +4,12 @@ Import path: the repository root (for `import analysis`) and this directory (for
 on sys.path once, here, so the tests import the same way from any working directory (CTest runs them from the
 build directory, tests/check_sanitizers.sh and people from the repository root).
 
-The `lammps` marker: a test file that runs LAMMPS (directly, through analysis.lammps_run / lmp_helpers, or
+The `lammps` marker: a test file that runs LAMMPS (directly, through analysis.run.lammps_run / lmp_helpers, or
 through the sweep runner) says so with a module-level `pytestmark = pytest.mark.lammps`; every other file is
 pure Python and needs no build. `/usr/bin/python3 -m pytest -m "not lammps" tests/python` runs the pure-Python
 tests alone, in seconds.
 
-What a lammps test needs is what analysis.lammps_run runs: lmp_binary() (LMP_BINARY, else the bootstrap's
+What a lammps test needs is what analysis.run.lammps_run runs: lmp_binary() (LMP_BINARY, else the bootstrap's
 .deps/<release>/prefix/bin/lmp) and plugin_path() (DISLOCATION_PLUGIN, else <plugin build>/dislocationplugin.so),
 <release> being LAMMPS_RELEASE or the first of scripts/lammps-releases. When one of them is missing:
 
@@ -37,7 +37,7 @@ for _path in (str(HERE), str(ROOT)):
     if _path not in sys.path:
         sys.path.insert(0, _path)
 
-from analysis import lammps_run  # noqa: E402
+from analysis.run import lammps_run  # noqa: E402
 
 STRICT_VARIABLES = ("LMP_BINARY", "DISLOCATION_PLUGIN", "CI")
 

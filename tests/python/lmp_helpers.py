@@ -1,7 +1,7 @@
 """Shared helpers for the plugin's pytest files: inline-script headers, dump and thermo parsing, error runs.
 
 Imported by the test files (conftest.py puts this directory and the repository root on sys.path). LAMMPS is
-run through analysis.lammps_run, which reads LMP_BINARY, DISLOCATION_PLUGIN, MPIEXEC from the environment (set
+run through analysis.run.lammps_run, which reads LMP_BINARY, DISLOCATION_PLUGIN, MPIEXEC from the environment (set
 by CTest) or falls back to the bootstrap's locations.
 """
 import math
@@ -12,7 +12,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 
-from analysis.lammps_run import run_case, run_lammps, run_script  # noqa: E402,F401
+from analysis.run.lammps_run import run_case, run_lammps, run_script  # noqa: E402,F401
 
 INCLUDE = ROOT / "inputs" / "include"
 

@@ -12,7 +12,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
-from analysis.lammps_run import run_case  # noqa: E402
+from analysis.run.lammps_run import run_case  # noqa: E402
 
 pytestmark = pytest.mark.lammps
 
@@ -65,8 +65,8 @@ def test_case_summary(case):
     assert core["found"] and 0 <= core["x"] < core["L"]
     assert r["yield"] is not None and r["yield"]["gamma"] > 0, r["yield_reason"]
     # the same numbers as the library
-    from analysis.series import read_series
-    from analysis.yield_point import yield_from_series
+    from analysis.io.series import read_series
+    from analysis.measures.yield_point import yield_from_series
     shear = read_series(case / "shear.csv")
     assert r["Zbar_end"] == shear["Zbar"][-1]
     assert r["yield"]["index"] == yield_from_series(shear).index

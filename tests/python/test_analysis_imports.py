@@ -1,27 +1,33 @@
 """The import graph of analysis/ (built from the source with ast, every import statement counted, also those
-inside functions): no cycle, no private name imported from another module, imports only from the same or
-a lower layer (readers -> measures -> results -> figures -> CLI), package __init__ files import nothing,
-and no module over 400 lines."""
+inside functions): no cycle, no private name imported from another module, imports only from the same or a
+lower layer, package __init__ files import nothing, only analysis/run/ starts processes, and no module over
+400 lines.
+
+The layers are the package's folders (analysis/__init__.py lists them, lowest first; a module in no folder,
+analysis/__main__.py, is the command line, the top):
+
+    io -> reference -> measures -> run -> results -> studies -> figures -> cli
+"""
 import ast
+import re
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-PKG = ROOT / "analysis"
+from analysis.io.files import PACKAGE as PKG
 
-# the layers, lowest first; a module may import from its own layer and the layers below it
-LAYERS = {
-    "readers": ("atom_types", "files", "series", "dump", "lammps_log", "lammps_run", "force_law", "generator",
-                "deck_reference"),
-    "measures": ("core", "hexatic", "defects", "defect_trace", "yield_point", "elastic_departure", "coordination",
-                 "glide", "classify"),
-    "results": ("case_summary", "sweep.presets", "sweep.cases", "sweep.launch", "sweep.results", "sweep.runner",
-                "sweep.second_pass", "sweep.muc", "claims", "rate_study", "glide_study", "window_study", "grid_tables"),
-    "figures": ("plots", "sweep_figures", "discs", "figures_paper", "animate"),
-    "cli": ("sweep.cli", "sweep.__main__", "__main__", "reference_pages"),
-}
-LEVEL = {m: k for k, names in enumerate(LAYERS.values()) for m in names}
+
+def layers():
+    """The layer folders in the order analysis/__init__.py's docstring lists them (lowest first)."""
+    doc = ast.get_docstring(ast.parse((PKG / "__init__.py").read_text()))
+    return re.search(r"^\s*(\w+(?: -> \w+)+)\s*$", doc, re.M)[1].split(" -> ")
+
+
+def layer(mod):
+    """A module's layer: its top folder; a module outside every folder (__main__) is the command line."""
+    return mod.split(".")[0] if "." in mod or mod in layers() else "cli"
+
+
 MAX_LINES = 400
 
 
@@ -112,10 +118,19 @@ def find_cycle(edges):
     return None
 
 
-def test_every_module_has_a_layer():
-    mods, edges, _ = graph()
-    packages = {m for m, p in mods.items() if p.name == "__init__.py"}
-    assert sorted(set(mods) - packages - set(LEVEL)) == [], "add new modules to LAYERS"
+def test_the_folders_are_the_layers():
+    """Every folder of analysis/ is a layer of the docstring's list, and every layer a folder."""
+    folders = {p.parent.name for p in PKG.glob("*/__init__.py")}
+    assert folders == set(layers())
+    assert [m for m in modules() if "." in m and m.count(".") > 1] == [], "one folder level only"
+
+
+def test_only_run_starts_processes():
+    """LAMMPS (and any other process) is started only by analysis/run/: the studies and the command line
+    launch cases through it."""
+    bad = [m for m, p in modules().items() if layer(m) != "run" and re.search(r"^\s*(import|from) subprocess\b",
+                                                                             p.read_text(), re.M)]
+    assert bad == []
 
 
 def test_no_import_cycle():
@@ -131,13 +146,14 @@ def test_no_private_import_across_modules():
 def test_imports_run_one_way():
     mods, edges, _ = graph()
     bad = []
+    order = layers()
     for mod, deps in edges.items():
         if mods[mod].name == "__init__.py":
             bad += [f"package {mod or 'analysis'} imports {d}" for d in deps]
             continue
         for d in deps:
-            if d in LEVEL and LEVEL[d] > LEVEL[mod]:
-                bad.append(f"{mod} ({list(LAYERS)[LEVEL[mod]]}) imports {d} ({list(LAYERS)[LEVEL[d]]})")
+            if d and order.index(layer(d)) > order.index(layer(mod)):
+                bad.append(f"{mod} ({layer(mod)}) imports {d} ({layer(d)})")
     assert bad == []
 
 

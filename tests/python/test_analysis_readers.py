@@ -1,10 +1,10 @@
-"""analysis.series, analysis.dump and analysis.core on hand-made inputs (no LAMMPS)."""
+"""analysis.io.series, analysis.io.dump and analysis.measures.core on hand-made inputs (no LAMMPS)."""
 import numpy as np
 import pytest
 
-from analysis.core import find_core
-from analysis.dump import DumpError, read_dump
-from analysis.series import SeriesError, gamma_at_step, read_series, read_series_dict, wall_mean
+from analysis.measures.core import find_core
+from analysis.io.dump import DumpError, read_dump
+from analysis.io.series import SeriesError, gamma_at_step, read_series, read_series_dict, wall_mean
 
 HEADER = "step,time,gamma,sxy_top,syy_top,sxy_bot,syy_bot,Zbar,ke\n"
 
@@ -115,7 +115,7 @@ def test_no_core():
 def test_deck_parameters_read_both_pair_styles(tmp_path):
     """The material parameters come back from the echoed pair_coeff line of stock pair granular and of
     pair granular/hmt (the paper preset's pair; its E, nu and mu were missing from summary.json)."""
-    from analysis.lammps_log import deck_parameters
+    from analysis.io.lammps_log import deck_parameters
     stock = "pair_coeff * * hertz/material 1.0e6 0.6 0.45 tangential mindlin NULL 1.0 0.116667 damping tsuji"
     for line in (stock, "pair_coeff * * 1.0e6 0.6 0.45 0.116667"):
         log = tmp_path / "log.lammps"

@@ -1,7 +1,7 @@
-"""analysis.claims: the regime fits and the monotonicity verdicts on rows with known answers."""
+"""analysis.results.claims: the regime fits and the monotonicity verdicts on rows with known answers."""
 import numpy as np
 
-from analysis.claims import linear_fits, monotonic, report
+from analysis.results.claims import linear_fits, monotonic, report
 
 
 def rows():

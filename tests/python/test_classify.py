@@ -1,10 +1,10 @@
-"""The defect classifier (analysis.classify): breakage where the shear made a defect beyond the relaxed
+"""The defect classifier (analysis.measures.classify): breakage where the shear made a defect beyond the relaxed
 crystal's, at the frame nearest the reference strain; glide where the one dislocation is alone and the stress
 dropped; no-yield otherwise; a shear that ended early is read at its last frame."""
 import pytest
 
-from analysis.classify import GLIDE_RATIO_TOL, REFERENCE_STRAIN, classify_excess, defect_class
-from analysis.defect_trace import truncated
+from analysis.measures.classify import GLIDE_RATIO_TOL, REFERENCE_STRAIN, classify_excess, defect_class
+from analysis.measures.defect_trace import truncated
 
 
 def counts(excess, n_disl=None, step=0.005):

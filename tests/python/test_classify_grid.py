@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis.classify import EXCESS_THRESHOLD, GLIDE_RATIO_TOL, classify_excess
+from analysis.measures.classify import EXCESS_THRESHOLD, GLIDE_RATIO_TOL, classify_excess
 
 DEFECTS = Path(__file__).resolve().parents[2] / "docs" / "images" / "reproduction" / "defects"
 GRID = DEFECTS / "grid_gamma0.15_2026-12-22.csv"

@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 from analysis.__main__ import COMMANDS
-from analysis.lammps_run import ROOT
+from analysis.run.lammps_run import ROOT
 
 WRAPPER = ROOT / "scripts" / "analysis"
 
@@ -46,7 +46,7 @@ def test_a_command_gives_what_its_module_gives(tmp_path):
     grid = ROOT / "docs" / "images" / "levers" / "stepped_grid65_2026-12-22_0336.csv"
     assert list(csv.DictReader(grid.open()))                      # the committed grid the command reads
     via_cli = run("grid-tables", str(grid), cwd=tmp_path)
-    direct = subprocess.run([sys.executable, "-m", "analysis.grid_tables", str(grid)], cwd=str(ROOT),
+    direct = subprocess.run([sys.executable, "-m", "analysis.results.grid_tables", str(grid)], cwd=str(ROOT),
                             capture_output=True, text=True, timeout=120)
     assert via_cli.returncode == 0 and direct.returncode == 0, via_cli.stderr + direct.stderr
     assert via_cli.stdout == direct.stdout and "α = 0.91" in via_cli.stdout

@@ -1,6 +1,6 @@
-"""compute dislocation/core: the core's unwrapped x, width and defect counts, against analysis/core.py.
+"""compute dislocation/core: the core's unwrapped x, width and defect counts, against analysis/measures/core.py.
 
-Reference: analysis.core.find_core on a full-precision dump of the same step (the same rule: bulk particles
+Reference: analysis.measures.core.find_core on a full-precision dump of the same step (the same rule: bulk particles
 with != 6 contacts within one row pitch of the interface line, clustered on the periodic circle, the largest
 cluster's arc mean). Agreement asked: x and width to 1e-12 L, the three counts exactly. The deck's own
 CSV columns are checked against its default-precision (%g) dumps to 1e-6 L.
@@ -10,9 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from analysis.core import find_core
-from analysis.dump import read_dump
-from analysis.series import read_series
+from analysis.measures.core import find_core
+from analysis.io.dump import read_dump
+from analysis.io.series import read_series
 from lmp_helpers import empty_box_script, expect_error, lattice_script, model_script, run_case, run_script, thermo_rows
 
 pytestmark = pytest.mark.lammps
@@ -153,7 +153,7 @@ def test_same_on_one_and_two_ranks(cases, tmp_path, state):
 
 
 def test_deck_csv_columns(cases):
-    """The deck's CSVs carry core_x (unwrapped) and core_n; their last rows match analysis.core on the
+    """The deck's CSVs carry core_x (unwrapped) and core_n; their last rows match analysis.measures.core on the
     deck's own dumps (positions written with 6 significant digits: 1e-6 L)."""
     for state, csv, dump in (("relaxed", "relax.csv", "relaxed.dump"), ("gliding", "shear.csv", "shear.dump")):
         s = read_series(cases[state] / csv)
@@ -181,7 +181,7 @@ run {steps}
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_unwrapped_under_rigid_translation(cases, tmp_path, nprocs):
     """A rigid translation keeps every contact: the unwrapped x must advance by v*t, across the periodic
-    boundary more than once, while the wrapped position still matches analysis.core."""
+    boundary more than once, while the wrapped position still matches analysis.measures.core."""
     v, steps, every = 4.0, 1500, 100            # v*dt*steps = 0.0534 m = 2.4 L
     rows, frames = run_check(cases["relaxed"] / "final.restart", tmp_path, nprocs=nprocs, every=every,
                              more=TRANSLATE.format(v=v, steps=steps))

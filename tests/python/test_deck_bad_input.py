@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from analysis.lammps_run import run_case
+from analysis.run.lammps_run import run_case
 
 pytestmark = pytest.mark.lammps
 

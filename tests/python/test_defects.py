@@ -1,4 +1,4 @@
-"""analysis.defects counts lattice defects exactly on constructed crystals with known answers: no defect in a
+"""analysis.measures.defects counts lattice defects exactly on constructed crystals with known answers: no defect in a
 perfect crystal under affine shear to gamma = 0.05 and 0.15 (where psi6 already reads 2.25 gamma^2 of
 disorder), one dislocation in the bicrystal, three with a dipole added, a vacancy as one point defect, a
 molten patch as one disordered cluster; and one dislocation in the relaxed paper-size crystals of the grid
@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis.defects import find_defects
-from analysis.dump import iter_dump
-from analysis.generator import box_bounds, build_atoms
-from analysis.hexatic import psi6_summary
+from analysis.measures.defects import find_defects
+from analysis.io.dump import iter_dump
+from analysis.reference.generator import box_bounds, build_atoms
+from analysis.measures.hexatic import psi6_summary
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "tests" / "data"
@@ -96,7 +96,7 @@ def test_vacancy_is_one_point_defect(gamma, where):
     f = frame(dislocation=False, gamma=gamma)
     c = f["columns"]
     col, row = where
-    k = row * NX + col                      # ids run row by row (analysis.generator)
+    k = row * NX + col                      # ids run row by row (analysis.reference.generator)
     assert c["type"][k] == 1
     keep = np.arange(len(c["x"])) != k
     f["columns"] = {n: v[keep] for n, v in c.items()}

@@ -1,14 +1,14 @@
-"""analysis.elastic_departure on synthetic pass-1 series, and the breakage turn it sets
-(analysis.sweep.second_pass.kappa_of_case): a straight rise has no departure (kappa_max), a rise that bends
+"""analysis.measures.elastic_departure on synthetic pass-1 series, and the breakage turn it sets
+(analysis.studies.second_pass.kappa_of_case): a straight rise has no departure (kappa_max), a rise that bends
 at a known fraction reports the window that starts there, a series too sparse or without a rising reference
 reports the earliest fraction (the earliest turn), and kappa is clipped to the class entry's range."""
 import numpy as np
 import pytest
 
-from analysis.elastic_departure import DEFAULTS, departure_fraction
-from analysis.series import COLUMNS, read_series
-from analysis.sweep.presets import PRESETS
-from analysis.sweep.second_pass import kappa_of_case
+from analysis.measures.elastic_departure import DEFAULTS, departure_fraction
+from analysis.io.series import COLUMNS, read_series
+from analysis.run.presets import PRESETS
+from analysis.studies.second_pass import kappa_of_case
 
 GAMMA_F = 0.03
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from analysis.dump import read_dump
-from analysis.lammps_run import run_script
+from analysis.io.dump import read_dump
+from analysis.run.lammps_run import run_script
 
 pytestmark = pytest.mark.lammps
 

@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-from analysis.lammps_run import ROOT, lmp_binary, lmp_env, mpi_prefix, plugin_path
+from analysis.run.lammps_run import ROOT, lmp_binary, lmp_env, mpi_prefix, plugin_path
 
 pytestmark = pytest.mark.lammps
 

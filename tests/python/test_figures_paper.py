@@ -1,4 +1,4 @@
-"""analysis.figures_paper (Figs. 1b, 2a, S1) and analysis.animate on a tiny 2 x 2 (alpha, mu) sweep.
+"""analysis.figures.paper (Figs. 1b, 2a, S1) and analysis.figures.animate on a tiny 2 x 2 (alpha, mu) sweep.
 
 The images must exist with the size asked for, not be blank, and show yellow (6 contacts), red (fewer) and
 grey (wall) discs; the animation must hold the frames asked for.
@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from analysis import animate, figures_paper
-from analysis.dump import frame_steps, iter_dump_steps, read_dump
+from analysis.figures import animate, paper as figures_paper
+from analysis.io.dump import frame_steps, iter_dump_steps, read_dump
 from lmp_helpers import ROOT, run_case
 
 pytestmark = pytest.mark.lammps
@@ -105,13 +105,13 @@ def test_figS1(sweep, tmp_path):
 
 
 def test_figures_cli(sweep, tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "analysis.figures_paper", "all", str(sweep), "--out", str(tmp_path),
+    proc = subprocess.run([sys.executable, "-m", "analysis.figures.paper", "all", str(sweep), "--out", str(tmp_path),
                            "--dpi", "60"], cwd=ROOT, capture_output=True, text=True, timeout=1200)
     assert proc.returncode == 0, proc.stderr
     done = json.loads(proc.stdout)
     assert set(done) == {"fig1b", "fig2a", "figS1"}
     assert all((tmp_path / f"{k}.png").exists() for k in done)
-    bad = subprocess.run([sys.executable, "-m", "analysis.figures_paper", "fig1b", str(tmp_path)], cwd=ROOT,
+    bad = subprocess.run([sys.executable, "-m", "analysis.figures.paper", "fig1b", str(tmp_path)], cwd=ROOT,
                          capture_output=True, text=True, timeout=600)
     assert bad.returncode == 1 and "no case directories" in bad.stderr
 
@@ -130,8 +130,8 @@ def test_animation_gif(sweep, tmp_path):
 
 def test_animation_from_strain(sweep, tmp_path):
     """--from-strain keeps only the later frames; past the last frame it is refused with the reason."""
-    from analysis.dump import frame_steps
-    from analysis.series import gamma_at_step, read_series
+    from analysis.io.dump import frame_steps
+    from analysis.io.series import gamma_at_step, read_series
     case = sweep / "a0.93_mu0.1"
     series = read_series(case / "shear.csv")
     gammas = sorted(gamma_at_step(s, series) for s in frame_steps(case / "shear.dump"))
@@ -146,7 +146,7 @@ def test_animation_from_strain(sweep, tmp_path):
 def test_animation_mp4_cli(sweep, tmp_path):
     case = sweep / "a0.97_mu0.3"
     out = tmp_path / "movie.mp4"
-    proc = subprocess.run([sys.executable, "-m", "analysis.animate", str(case), "--out", str(out), "--frames", "4",
+    proc = subprocess.run([sys.executable, "-m", "analysis.figures.animate", str(case), "--out", str(out), "--frames", "4",
                            "--width", "480"], cwd=ROOT, capture_output=True, text=True, timeout=1200)
     assert proc.returncode == 0, proc.stderr
     info = json.loads(proc.stdout)

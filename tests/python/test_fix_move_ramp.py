@@ -8,7 +8,7 @@ import shutil
 import numpy as np
 import pytest
 
-from analysis.series import read_series
+from analysis.io.series import read_series
 
 from lmp_helpers import INCLUDE, expect_error, lattice_script, model_script, read_dump, run_case, run_script
 
@@ -184,9 +184,9 @@ def test_refused_resume_ends_cleanly_under_partitions(deck_runs, tmp_path):
     and returns to the driver, and mpirun exits by itself, status 0 (regression: the refusal was a `quit`: this
     launch then ended with status 1, and a `quit` in only one partition leaves mpirun hanging in MPI_Finalize)."""
     import subprocess
-    from analysis.lammps_run import lmp_env, plugin_path
-    from analysis.sweep.launch import launch_command, write_driver
-    from analysis.sweep.presets import DECK_MAIN
+    from analysis.run.lammps_run import lmp_env, plugin_path
+    from analysis.run.launch import launch_command, write_driver
+    from analysis.run.presets import DECK_MAIN
     out = deck_runs["ramp"]
     launches = []
     for k in (1, 2):

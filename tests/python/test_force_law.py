@@ -1,5 +1,5 @@
 """The deck's contact law (inputs/include/model.lmp, included as is) against the paper's Eqs. (3)-(4) as
-written independently in analysis/force_law.py. Two particles of the paper's diameter and mass
+written independently in analysis/reference/force_law.py. Two particles of the paper's diameter and mass
 (d = 1 mm, m = rho pi d^3 / 6), units si, dimension 2, like the deck.
 
   a. normal force vs overlap (particles at rest, no integration): k_n xi^(3/2), 1e-10 relative
@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from analysis import force_law as fl
-from analysis.lammps_run import LammpsError, run_case, run_script
+from analysis.reference import force_law as fl
+from analysis.run.lammps_run import LammpsError, run_case, run_script
 
 pytestmark = pytest.mark.lammps
 

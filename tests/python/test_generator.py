@@ -1,4 +1,4 @@
-"""analysis.generator (ase, stock LAMMPS read_data) against fix dislocation/lattice (the plugin).
+"""analysis.reference.generator (ase, stock LAMMPS read_data) against fix dislocation/lattice (the plugin).
 
 1. Configuration: both are dumped with `modify sort id format float %.17g`; ids, types, radius and mass
    must be identical, positions equal to 1e-15 m (they agree to an ulp or so: the two build the sites with
@@ -21,10 +21,10 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
-from analysis.dump import read_dump  # noqa: E402
-from analysis.generator import (box_bounds, build_atoms, data_density, lammps_mass, release_convention,  # noqa: E402
+from analysis.io.dump import read_dump  # noqa: E402
+from analysis.reference.generator import (box_bounds, build_atoms, data_density, lammps_mass, release_convention,  # noqa: E402
                                 target_mass, write_data)
-from analysis.lammps_run import DECK, run_script  # noqa: E402
+from analysis.run.lammps_run import DECK, run_script  # noqa: E402
 
 
 D, RHO = 1.0e-3, 1000.0
@@ -212,7 +212,7 @@ def test_relaxed_states_agree(relaxed_pair):
 def test_cli_writes_the_same_file(tmp_path):
     import subprocess
     out = tmp_path / "conf.data"
-    proc = subprocess.run([sys.executable, "-m", "analysis.generator", "--Nx", "20", "--Ny", "10", "--alpha", "0.93",
+    proc = subprocess.run([sys.executable, "-m", "analysis.reference.generator", "--Nx", "20", "--Ny", "10", "--alpha", "0.93",
                            "-o", str(out)], cwd=str(ROOT), capture_output=True, text=True, timeout=60,
                           env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     assert proc.returncode == 0, proc.stderr

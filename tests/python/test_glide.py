@@ -1,4 +1,4 @@
-"""analysis.glide on synthetic core tracks with known answers, its refusals, and the Peierls period it
+"""analysis.measures.glide on synthetic core tracks with known answers, its refusals, and the Peierls period it
 shares with inputs/include/peierls.lmp."""
 from pathlib import Path
 
@@ -7,8 +7,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
-from analysis.glide import glide_measures, peierls_strain  # noqa: E402
-from analysis.yield_point import glide_peak  # noqa: E402
+from analysis.measures.glide import glide_measures, peierls_strain  # noqa: E402
+from analysis.measures.yield_point import glide_peak  # noqa: E402
 
 NX, NY, B = 150, 60, 0.93e-3
 GP = peierls_strain(NX, NY)
@@ -84,7 +84,7 @@ def test_start_nan_and_refusals():
 
 @pytest.mark.lammps
 def test_peierls_period_matches_the_deck(tmp_path):
-    from analysis.lammps_run import run_script
+    from analysis.run.lammps_run import run_script
     inc = ROOT / "inputs" / "include" / "peierls.lmp"
     run_script(f"variable Nx index {NX}\nvariable Ny index {NY}\ninclude {inc}\n"
                f"print \"GP $(v_peierls_strain:%.15g)\" file {tmp_path}/gp.txt\n", tmp_path)
@@ -92,14 +92,14 @@ def test_peierls_period_matches_the_deck(tmp_path):
 
 
 def test_glide_study_table_from_case_dirs(tmp_path):
-    """analysis.glide_study measures only finished glide cases with a core track, and says why it left
+    """analysis.studies.glide measures only finished glide cases with a core track, and says why it left
     the others out."""
     import csv
     import json
     import os
-    from analysis.files import source_digest
-    from analysis.series import COLUMNS, OPTIONAL_COLUMNS
-    from analysis.glide_study import main
+    from analysis.io.files import source_digest
+    from analysis.io.series import COLUMNS, OPTIONAL_COLUMNS
+    from analysis.studies.glide import main
 
     def case(name, cls, sites, core=True):
         d = tmp_path / "sweep" / name
@@ -134,7 +134,7 @@ def test_glide_study_table_from_case_dirs(tmp_path):
 
 
 def test_glide_onset_is_where_the_core_starts_gliding_for_good():
-    from analysis.glide import glide_onset
+    from analysis.measures.glide import glide_onset
     # stuck for 30 periods, a false start of 5 periods, stuck 10 more, then one site per period for 50
     g, x = track([0] * 30 + [1] * 5 + [0] * 10 + [1] * 50)
     onset = glide_onset(g, x, NX, NY, B)
@@ -166,7 +166,7 @@ def test_glide_peak_passes_over_recovered_slips():
     """The glide peak is the first maximum that stands for 10 Peierls periods: slips recovered within them
     are passed over (the 0.2 % first drop stops at the first), a slip that takes longer to recover is the peak,
     and a series that ends within the window of every candidate resolves none."""
-    from analysis.yield_point import find_yield, standing_peak
+    from analysis.measures.yield_point import find_yield, standing_peak
     peak_at = 40 * GP
     slips = [(10 * GP, 0.005 * 0.1 * 10 * GP, 3 * GP), (25 * GP, 0.01 * 0.1 * 22 * GP, 6 * GP)]
     g, s = loading(slips, peak_at)
@@ -190,7 +190,7 @@ def test_glide_peak_passes_over_recovered_slips():
 
 
 def test_headline_yield_is_the_glide_peak_of_glide_and_the_first_drop_else():
-    from analysis.sweep.results import EVENT_FIRST_DROP, EVENT_GLIDE_PEAK, headline_yield
+    from analysis.results.sweep import EVENT_FIRST_DROP, EVENT_GLIDE_PEAK, headline_yield
     drop, peak = dict(sxy=1.0, syy=10.0, gamma=0.01), dict(sxy=1.1, syy=10.0, gamma=0.012)
     assert headline_yield("glide", drop, peak) == (EVENT_GLIDE_PEAK, peak)
     assert headline_yield("glide", drop, None) == (EVENT_FIRST_DROP, drop)

@@ -4,7 +4,7 @@ import csv
 import subprocess
 import sys
 
-from analysis.lammps_run import ROOT
+from analysis.run.lammps_run import ROOT
 
 COLUMNS = ("case", "alpha", "mu", "dislocation", "class", "sigma_xy_star_over_E", "gamma_star")
 

@@ -1,6 +1,6 @@
-"""analysis.grid_tables: the grid cases of a results.csv pivoted mu down, alpha across; bisection and
+"""analysis.results.grid_tables: the grid cases of a results.csv pivoted mu down, alpha across; bisection and
 control rows left out; a case without a first drop shows its largest stress in brackets."""
-from analysis.grid_tables import grid_rows, grid_tables
+from analysis.results.grid_tables import grid_rows, grid_tables
 
 
 def row(alpha, mu, cls="glide", sxy=1e-3, dislocation="yes", **kw):

@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from analysis.lammps_run import LammpsError, run_case
-from analysis.series import read_series
+from analysis.run.lammps_run import LammpsError, run_case
+from analysis.io.series import read_series
 
 pytestmark = pytest.mark.lammps
 

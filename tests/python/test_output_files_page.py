@@ -1,7 +1,7 @@
 """docs/output-files.md names every output column and key, and only those the code has: the time-series
-columns (analysis.series, the decks' series_header), the results.csv columns in CSV_COLUMNS order
-(analysis.sweep.results), the done.json keys the decks write, and the summary.json keys of
-analysis.case_summary.summarize. Pure: reads the page and the sources, runs nothing.
+columns (analysis.io.series, the decks' series_header), the results.csv columns in CSV_COLUMNS order
+(analysis.results.sweep), the done.json keys the decks write, and the summary.json keys of
+analysis.results.case_summary.summarize. Pure: reads the page and the sources, runs nothing.
 
 The page's tables are read per `## ` section; a row's name is the first backticked name of its first cell.
 section_tables() is also used by tests/python/test_analysis_cli.py, which checks a real summary.json."""
@@ -9,8 +9,8 @@ import ast
 import re
 from pathlib import Path
 
-from analysis.series import COLUMNS, OPTIONAL_COLUMNS
-from analysis.sweep.results import CSV_COLUMNS
+from analysis.io.series import COLUMNS, OPTIONAL_COLUMNS
+from analysis.results.sweep import CSV_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGE = ROOT / "docs" / "output-files.md"
@@ -95,7 +95,7 @@ def test_time_series_columns():
     code = list(COLUMNS) + list(OPTIONAL_COLUMNS)
     header = _series_header()
     assert sorted(header) == sorted(code), \
-        _difference_message("the deck's series_header against analysis.series", header, code)
+        _difference_message("the deck's series_header against analysis.io.series", header, code)
     assert sorted(set(page)) == sorted(set(code)), _difference_message("time-series columns", page, code)
 
 
@@ -131,9 +131,9 @@ def test_done_json_keys():
 
 
 def summary_keys():
-    """(top-level keys, keys of 'results') that analysis.case_summary.summarize writes, read from its source,
-    with the 'sweep' key analysis.sweep.results adds."""
-    tree = ast.parse((ROOT / "analysis" / "case_summary.py").read_text())
+    """(top-level keys, keys of 'results') that analysis.results.case_summary.summarize writes, read from its source,
+    with the 'sweep' key analysis.results.sweep adds."""
+    tree = ast.parse((ROOT / "analysis" / "results" / "case_summary.py").read_text())
     fn = next(n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef) and n.name == "summarize")
 
     def keys(d):
@@ -144,8 +144,8 @@ def summary_keys():
     returned = [a for n in ast.walk(fn) if isinstance(n, ast.Return) and isinstance(n.value, ast.Call)
                 for a in n.value.args if isinstance(a, ast.Dict)]
     assert len(results) == 1 and len(returned) == 1, \
-        "analysis/case_summary.py: summarize() no longer builds `results = {...}` and returns json_safe({...})"
-    added = re.findall(r'summary\["(\w+)"\]\s*=', (ROOT / "analysis" / "sweep" / "results.py").read_text())
+        "analysis/results/case_summary.py: summarize() no longer builds `results = {...}` and returns json_safe({...})"
+    added = re.findall(r'summary\["(\w+)"\]\s*=', (ROOT / "analysis" / "results" / "sweep.py").read_text())
     return keys(returned[0]) + added, keys(results[0])
 
 

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis.lammps_run import run_lammps
+from analysis.run.lammps_run import run_lammps
 
 pytestmark = pytest.mark.lammps
 

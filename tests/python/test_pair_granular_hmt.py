@@ -24,7 +24,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from analysis.lammps_run import run_case, run_script
+from analysis.run.lammps_run import run_case, run_script
 
 pytestmark = pytest.mark.lammps
 
@@ -248,7 +248,7 @@ def test_deck_yield_stress_equals_stock(configs, tmp_path):
     assert 0 < peak < len(s_stock) - 5
     assert abs(s_hmt.max() - s_stock.max()) <= 1e-3 * s_stock.max()
     try:
-        from analysis.yield_point import find_yield
+        from analysis.measures.yield_point import find_yield
     except ImportError:
         find_yield = None
     if find_yield is not None:

@@ -2,8 +2,8 @@
 3e-3 1/s in the crossover (mu = 0.01), each stopped soon after its first drop; the fast deck's own rate
 elsewhere and for the control crystals, sheared to the classifier's reference strain; and overrides above
 all."""
-from analysis.classify import REFERENCE_STRAIN
-from analysis.sweep.presets import CROSSOVER_RATE, SMALL_MU_RATE, grid_cases, make_case
+from analysis.measures.classify import REFERENCE_STRAIN
+from analysis.run.presets import CROSSOVER_RATE, SMALL_MU_RATE, grid_cases, make_case
 
 
 def test_small_mu_cases_run_at_the_paper_rate(tmp_path):

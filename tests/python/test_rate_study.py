@@ -1,14 +1,14 @@
-"""analysis.rate_study on synthetic finished cases: the cases it builds (the fastest rate relaxes, the shear
+"""analysis.studies.rate on synthetic finished cases: the cases it builds (the fastest rate relaxes, the shear
 limits per mu, the rate-stepped second pass from the fast case's first drop) and the stepping table."""
 import json
 
 import numpy as np
 import pytest
 
-from analysis.rate_study import (STRAIN_CAP, case_name, stepping_cases, stepping_name, stepping_table,
+from analysis.studies.rate import (STRAIN_CAP, case_name, stepping_cases, stepping_name, stepping_table,
                                  study_cases)
-from analysis.series import COLUMNS, OPTIONAL_COLUMNS
-from analysis.classify import REFERENCE_STRAIN
+from analysis.io.series import COLUMNS, OPTIONAL_COLUMNS
+from analysis.measures.classify import REFERENCE_STRAIN
 
 DT = 8.9e-6
 

@@ -1,4 +1,4 @@
-"""The generated reference pages (analysis.reference_pages) are current: docs/deck-variables.md against the decks,
+"""The generated reference pages (analysis.cli.reference_pages) are current: docs/deck-variables.md against the decks,
 docs/presets.md against PRESETS, docs/cli.md against every command's --help (regenerate them with
 `scripts/analysis reference`); and what they list is complete: every deck variable with the default LAMMPS uses
 and a meaning, every preset, every command."""
@@ -6,10 +6,10 @@ import re
 
 import pytest
 
-from analysis import reference_pages as ref
+from analysis.cli import reference_pages as ref
 from analysis.__main__ import COMMANDS
-from analysis.deck_reference import DECK, FAST, deck_checks, deck_variables
-from analysis.sweep.presets import PRESETS
+from analysis.io.deck_reference import DECK, FAST, deck_checks, deck_variables
+from analysis.run.presets import PRESETS
 from lmp_helpers import deck_defaults
 
 

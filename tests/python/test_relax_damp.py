@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from analysis.series import read_series
+from analysis.io.series import read_series
 from lmp_helpers import run_case
 
 pytestmark = pytest.mark.lammps

@@ -3,7 +3,7 @@
 Stock pair granular of LAMMPS 2023+ names its history fix NEIGH_HISTORY_GRANULAR<n>, n its instance number in the
 process, and a fix of another name does not take the file's history: LAMMPS only notes it ("Unused restart file
 peratom fix info"). In a sweep partition the second case is the second instance, so a case checkpointed as the
-first of a process and resumed as the second runs on without contact history. analysis.case_summary refuses such
+first of a process and resumed as the second runs on without contact history. analysis.results.case_summary refuses such
 a case with a message that says what to do; pair granular/hmt reads the file's history under any name."""
 import json
 import subprocess
@@ -11,8 +11,8 @@ import sys
 
 import pytest
 
-from analysis.case_summary import IncompleteCase, lost_history, summarize
-from analysis.lammps_run import ROOT, lmp_env, release_dirs
+from analysis.results.case_summary import IncompleteCase, lost_history, summarize
+from analysis.run.lammps_run import ROOT, lmp_env, release_dirs
 
 NOTE = ("Unused restart file global fix info:\n  fix style: NEIGH_HISTORY, fix ID: NEIGH_HISTORY_GRANULAR1\n"
         "Unused restart file peratom fix info:\n  fix style: move, fix ID: shear_top\n"
@@ -34,7 +34,7 @@ def test_a_case_with_the_note_is_refused(tmp_path):
 
 
 def sweep(out, *args):
-    return subprocess.run([sys.executable, "-m", "analysis.sweep", "run", "--preset", "tiny", "--mus", "0.3",
+    return subprocess.run([sys.executable, "-m", "analysis", "sweep", "run", "--preset", "tiny", "--mus", "0.3",
                            "--np", "1", "--partitions", "1", "--set", "restart_every=500", "--keep-restarts",
                            "--no-progress", "--out", str(out), *args],
                           cwd=ROOT, env=lmp_env(), capture_output=True, text=True, timeout=600)

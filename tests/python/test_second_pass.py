@@ -1,4 +1,4 @@
-"""The two-pass protocol (analysis.sweep.second_pass) on the 'tiny-stepped' preset: pass 2 continues pass 1's
+"""The two-pass protocol (analysis.studies.second_pass) on the 'tiny-stepped' preset: pass 2 continues pass 1's
 shear from a checkpoint before the rate-stepping turn, so both series agree up to the turn and pass 2 shears
 at the slow rate after it; the results row takes the slow first drop and the fast class; a rerun changes
 nothing; the paper-stepped preset gives a second pass to the mu >= 0.03 cases only."""
@@ -12,20 +12,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis.lammps_run import ROOT
+from analysis.run.lammps_run import ROOT
 from lmp_helpers import deck_defaults, run_lammps
-from analysis.series import read_series, wall_mean
-from analysis.sweep.cases import PASS2_DIR, restart_step
-from analysis.sweep.presets import (DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, STEPPED_BREAKAGE_KAPPA,
+from analysis.io.series import read_series, wall_mean
+from analysis.run.cases import PASS2_DIR, restart_step
+from analysis.run.presets import (DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, STEPPED_BREAKAGE_KAPPA,
                                     STEPPED_BREAKAGE_KAPPA_MAX, STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE,
                                     SMALL_MU_POST_YIELD, STEPPED_NO_YIELD_CAP, STEPPED_POST_YIELD,
                                     STEPPED_BREAKAGE_RATE, STEPPED_FAST_RATE, STEPPED_GLIDE_POST_YIELD, STEPPED_KAPPA,
                                     STEPPED_RELAX_DAMP, STEPPED_RELAX_DAMP_FROM, STEPPED_RELAX_TOL_KE,
                                     STEPPED_SLOW_RATE, grid_cases, make_case)
-from analysis.sweep.results import read_results
-from analysis.sweep.cli import parse_second_pass
-from analysis.sweep.second_pass import rate_rule_of_case, second_pass_case, shear_ramp_of_case, turn_start_strain
-from analysis.yield_point import find_yield, yield_rule_of_case
+from analysis.results.sweep import read_results
+from analysis.cli.sweep import parse_second_pass
+from analysis.studies.second_pass import rate_rule_of_case, second_pass_case, shear_ramp_of_case, turn_start_strain
+from analysis.measures.yield_point import find_yield, yield_rule_of_case
 
 
 PRESET = "tiny-stepped"
@@ -34,7 +34,7 @@ STRESSES = ("sxy_top", "syy_top", "sxy_bot", "syy_bot")
 
 def sweep(out, *extra):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    return subprocess.run([sys.executable, "-m", "analysis.sweep", "run", "--preset", PRESET, "--out", str(out),
+    return subprocess.run([sys.executable, "-m", "analysis", "sweep", "run", "--preset", PRESET, "--out", str(out),
                            "--np", "2", "--partitions", "2", "--no-progress", *extra], cwd=str(ROOT), env=env,
                           capture_output=True, text=True, timeout=900)
 
@@ -250,7 +250,7 @@ def test_fast_deck_logs_its_rate_rule_also_when_the_rate_is_overridden(tmp_path)
 ])
 def test_second_pass_option_refuses_bad_values(tmp_path, arg, message):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.run([sys.executable, "-m", "analysis.sweep", "run", "--preset", "paper-stepped", "--out",
+    proc = subprocess.run([sys.executable, "-m", "analysis", "sweep", "run", "--preset", "paper-stepped", "--out",
                            str(tmp_path / "s"), "--second-pass", arg], cwd=str(ROOT), env=env, capture_output=True,
                           text=True, timeout=60)
     assert proc.returncode != 0 and message in proc.stderr, proc.stderr

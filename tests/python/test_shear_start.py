@@ -3,9 +3,9 @@ and -var resume relaxed shears the very crystal another case relaxed."""
 import numpy as np
 import pytest
 
-from analysis.dump import read_dump
-from analysis.lammps_run import run_case
-from analysis.series import read_series
+from analysis.io.dump import read_dump
+from analysis.run.lammps_run import run_case
+from analysis.io.series import read_series
 
 pytestmark = pytest.mark.lammps
 
@@ -119,7 +119,7 @@ def test_approach_moves_the_wall_as_prescribed(relaxed, tmp_path):
 def test_approach_starts_the_yield_rule_after_the_turn(relaxed, tmp_path):
     """With shear_stop yield the stop rule is defined once the shear is at `rate` (the turn's dip cannot
     stop it), and the log tells the analysis where the yield search starts."""
-    from analysis.yield_point import yield_rule_of_case
+    from analysis.measures.yield_point import yield_rule_of_case
     x_strain = 0.008
     run_case(tmp_path, resume="relaxed", restart_file=relaxed / "relaxed.restart", shear_ramp=0.002,
              approach_rate=2.0, approach_strain=x_strain, shear_stop="yield", post_yield=0.002,

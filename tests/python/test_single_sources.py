@@ -2,13 +2,13 @@
 
     Tsuji's kappa(e) polynomial  inputs/include/model.lmp (twice, and its derivative), pair_granular_hmt.cpp (in
                                  the summation order of each LAMMPS version's stock pair granular),
-                                 analysis/force_law.py (KAPPA_COEFFS, the reference)
-    the case CSV columns         inputs/include/outputs.lmp (header, row, thermo), analysis/series.py; relax.lmp and
+                                 analysis/reference/force_law.py (KAPPA_COEFFS, the reference)
+    the case CSV columns         inputs/include/outputs.lmp (header, row, thermo), analysis/io/series.py; relax.lmp and
                                  shear.lmp use the row variable, never a copy of it
-    the atom types               inputs/include/geometry.lmp, analysis/atom_types.py, fix dislocation/lattice's
+    the atom types               inputs/include/geometry.lmp, analysis/io/atom_types.py, fix dislocation/lattice's
                                  defaults
     the parameter ranges         inputs/include/check_params.lmp against the checks of the styles that take them
-    the deck's relaxation bound  inputs/in.dislocation.lmp (relax_tol_ke), analysis/sweep/presets.py
+    the deck's relaxation bound  inputs/in.dislocation.lmp (relax_tol_ke), analysis/run/presets.py
                                  (DECK_RELAX_TOL_KE, which paper-stepped's small-mu regimes keep)
     the deck's relax_min         inputs/in.dislocation.lmp; paper-stepped keeps it and starts its drag before it
 """
@@ -21,7 +21,8 @@ ROOT = Path(__file__).resolve().parents[2]
 INC = ROOT / "inputs" / "include"
 PLUGIN = ROOT / "lammps_plugin"
 
-from analysis import atom_types, force_law, series  # noqa: E402
+from analysis.io import atom_types, series  # noqa: E402
+from analysis.reference import force_law  # noqa: E402
 
 
 def lmp_poly(expr, var):
@@ -135,7 +136,7 @@ def test_parameter_ranges_agree(var, source, cvar):
 
 
 def test_the_decks_relaxation_bound_has_one_source():
-    from analysis.sweep.presets import DECK_RELAX_TOL_KE, PRESETS
+    from analysis.run.presets import DECK_RELAX_TOL_KE, PRESETS
     m = re.search(r"^variable relax_tol_ke\s+index\s+(\S+)", (ROOT / "inputs" / "in.dislocation.lmp").read_text(), re.M)
     assert m and float(m[1]) == DECK_RELAX_TOL_KE
     regimes = PRESETS["paper-stepped"]["regimes"]
@@ -145,7 +146,7 @@ def test_the_decks_relaxation_bound_has_one_source():
 def test_the_stepped_drag_starts_before_the_decks_relax_min():
     """The deck refuses relax_damp_from >= relax_min (the rule could end the relaxation before the drag): the
     preset leaves relax_min at the deck's default, so its drag must start before that."""
-    from analysis.sweep.presets import PRESETS, STEPPED_RELAX_DAMP_FROM
+    from analysis.run.presets import PRESETS, STEPPED_RELAX_DAMP_FROM
     from lmp_helpers import deck_defaults
     assert "relax_min" not in PRESETS["paper-stepped"]["variables"]
     assert 0 < STEPPED_RELAX_DAMP_FROM < int(deck_defaults()["relax_min"])

@@ -17,7 +17,7 @@ import time
 
 import pytest
 
-from analysis.lammps_run import ROOT, default_release, lmp_env, release_dirs
+from analysis.run.lammps_run import ROOT, default_release, lmp_env, release_dirs
 
 pytestmark = pytest.mark.lammps
 

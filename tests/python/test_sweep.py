@@ -1,4 +1,4 @@
-"""analysis.sweep: a tiny grid through LAMMPS partitions, kill-and-resume, atomic aggregation, the
+"""The sweep (analysis.run, analysis.studies, `analysis sweep`): a tiny grid through LAMMPS partitions, kill-and-resume, atomic aggregation, the
 glide/breakage classifier on synthetic series, psi6, and the mu_c bisection with a mocked case runner."""
 import csv
 import json
@@ -16,13 +16,14 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
-from analysis.classify import classify_series  # noqa: E402
-from analysis.coordination import geometric_zbar  # noqa: E402
-from analysis.hexatic import neighbour_pairs, psi6_summary  # noqa: E402
-from analysis.sweep import muc, presets  # noqa: E402
-from analysis.sweep.cases import is_finished  # noqa: E402
-from analysis.sweep.launch import layout, write_driver  # noqa: E402
-from analysis.sweep.results import CSV_COLUMNS, aggregate  # noqa: E402
+from analysis.measures.classify import classify_series  # noqa: E402
+from analysis.measures.coordination import geometric_zbar  # noqa: E402
+from analysis.measures.hexatic import neighbour_pairs, psi6_summary  # noqa: E402
+from analysis.run import presets  # noqa: E402
+from analysis.studies import muc  # noqa: E402
+from analysis.run.cases import is_finished  # noqa: E402
+from analysis.run.launch import layout, write_driver  # noqa: E402
+from analysis.results.sweep import CSV_COLUMNS, aggregate  # noqa: E402
 
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -33,7 +34,7 @@ def env():
 
 
 def cli(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "analysis.sweep", *map(str, args)], cwd=str(ROOT), env=env(),
+    return subprocess.run([sys.executable, "-m", "analysis", "sweep", *map(str, args)], cwd=str(ROOT), env=env(),
                           capture_output=True, text=True, timeout=timeout)
 
 
@@ -71,7 +72,7 @@ def test_tiny_preset_runs_and_aggregates(tiny):
     for r in rows:
         assert r["Nx"] == "12" and float(r["wall_time_s"]) > 0 and r["class"]
     # Zbar recounted from a dump's positions and radii equals compute coord/mean's per-atom counts
-    from analysis.dump import last_frame
+    from analysis.io.dump import last_frame
     f = last_frame(out / sorted(names)[0] / "relaxed.dump")
     bulk = f["columns"]["type"] == 1
     assert geometric_zbar(f)[0] == pytest.approx(float(np.mean(f["columns"]["c_coord"][bulk])), abs=1e-12)
@@ -93,7 +94,7 @@ def test_figures_from_tiny(tiny):
     assert {"fig2b_zbar.png", "fig3_alpha0.93.png", "muc_vs_alpha.png"} <= {p.name for p in pngs}
     import matplotlib.image as mpimg
     # mu_c(alpha) draws a bracket only where the grid has a breakage case: the 12 x 8 crystal may make no
-    # defect at mu = 0.3 (analysis.classify)
+    # defect at mu = 0.3 (analysis.measures.classify)
     broken = any(r["class"] == "breakage" for r in read_csv(out / "results.csv"))
     for p in pngs:
         assert p.read_bytes()[:8] == PNG_MAGIC
@@ -132,7 +133,7 @@ def test_kill_mid_case_then_resume(tmp_path):
     def start_and_kill():
         """Start the sweep, kill it (ranks first) once a case is past a complete shear restart and another
         has finished; returns (victim, had_restart)."""
-        proc = subprocess.Popen([sys.executable, "-m", "analysis.sweep", *args], cwd=str(ROOT), env=env(),
+        proc = subprocess.Popen([sys.executable, "-m", "analysis", "sweep", *args], cwd=str(ROOT), env=env(),
                                 start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         t0 = time.time()
         victim = None
@@ -212,7 +213,7 @@ def test_kill_mid_case_then_resume(tmp_path):
         assert is_finished(out / n), n
     rows = read_csv(out / "results.csv")
     assert sorted(r["case"] for r in rows) == sorted(all_cases)          # every case exactly once
-    from analysis.series import read_series
+    from analysis.io.series import read_series
     for n in had_restart:
         # a resumed case's series is whole: one row per step, strain up to the end
         s = read_series(out / n / "shear.csv")
@@ -227,7 +228,7 @@ def test_study_grid_controls_muc(tmp_path, tiny):
     """`study` on a copy of the tiny grid: the grid is reused (no launch), the control crystal runs, and
     mu_c is bisected to the preset's tolerance wherever the grid brackets it; study.json times each stage."""
     import shutil
-    from analysis.sweep.results import muc_from_grid
+    from analysis.results.sweep import muc_from_grid
     out, _ = tiny
     copy = tmp_path / "sweep"
     shutil.copytree(out, copy, ignore=shutil.ignore_patterns(".sweep"))
@@ -255,8 +256,8 @@ def test_study_grid_controls_muc(tmp_path, tiny):
 def test_summary_recomputed_when_analysis_code_changed(tmp_path, tiny):
     """A summary.json written by other analysis code (its analysis_digest differs) is not reused."""
     import shutil
-    from analysis.files import source_digest
-    from analysis.sweep.results import ensure_summary, summary_is_current
+    from analysis.io.files import source_digest
+    from analysis.results.sweep import ensure_summary, summary_is_current
     out, _ = tiny
     case = tmp_path / "case"
     shutil.copytree(sorted(out.glob("a*_mu*"))[0], case)
@@ -478,10 +479,10 @@ def test_rejected_case_ends_cleanly_under_partitions(tmp_path):
     """A case the deck rejects (nu = 0.7) returns to the driver (on_error next): its partition goes on with
     the next case and mpirun exits by itself, status 0, with no watchdog (regression: with `quit` the other
     partition finished and mpirun then hung in MPI_Finalize)."""
-    from analysis.lammps_run import lmp_env
-    from analysis.sweep.cases import prepare_case
-    from analysis.sweep.launch import launch_command
-    from analysis.sweep.runner import failed_cases
+    from analysis.run.lammps_run import lmp_env
+    from analysis.run.cases import prepare_case
+    from analysis.run.launch import launch_command
+    from analysis.run.runner import failed_cases
     out = tmp_path / "sweep"
     bad = presets.make_case(out, 0.93, 0.0, "tiny", overrides={"nu": "0.7"})
     good = [presets.make_case(out, a, 0.3, "tiny") for a in (0.93, 0.97)]
@@ -503,7 +504,7 @@ def test_rejected_case_ends_cleanly_under_partitions(tmp_path):
 
 def _interrupted_summary(case_dir):
     # module level: the summaries run in worker processes, which take the function by name
-    from analysis.sweep import runner
+    from analysis.run import runner
     raise runner.SweepInterrupted("signal 15")
 
 
@@ -512,17 +513,16 @@ def test_signal_during_a_summary_stops_the_sweep(tmp_path, tiny, monkeypatch):
     """A SIGTERM that arrives while a finished case is summarised stops the sweep (SweepInterrupted), like one
     arriving anywhere else: before the fix the summary's error handler took it for a failed summary, the
     sweep went on and relaunched the cases the signal had already terminated."""
-    from analysis.sweep import runner
+    from analysis.run import runner
     out, _ = tiny
     copy = tmp_path / "sweep"
     shutil.copytree(out, copy, ignore=shutil.ignore_patterns(".sweep"))
     cases = presets.grid_cases(copy, "tiny")
     assert all(is_finished(c["dir"]) for c in cases)
 
-    monkeypatch.setattr(runner, "ensure_summary", _interrupted_summary)
     logged = []
     with pytest.raises(runner.SweepInterrupted):
-        runner.run_cases(cases, progress=False, log=logged.append)
+        runner.run_cases(cases, progress=False, log=logged.append, summarize=_interrupted_summary)
     assert not any("summary failed" in m for m in logged)
 
 
@@ -536,7 +536,7 @@ def _square_or_fail(x):
 def test_map_in_processes(workers):
     """The summaries between launches: results in the items' order, an item's exception returned in its place
     (the others still done), one worker in this process, more in others."""
-    from analysis.sweep.runner import map_in_processes
+    from analysis.run.runner import map_in_processes
     out = map_in_processes(_square_or_fail, range(6), workers)
     assert [r[0] if r else None for r, _ in out] == [0, 1, 4, None, 16, 25]
     assert [type(e).__name__ if e else None for _, e in out] == [None] * 3 + ["ValueError"] + [None] * 2

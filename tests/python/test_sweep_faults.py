@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from analysis.lammps_run import run_case
-from analysis.sweep.cases import MOVED_ASIDE, case_dirs, prepare_case, restart_step
+from analysis.run.lammps_run import run_case
+from analysis.run.cases import MOVED_ASIDE, case_dirs, prepare_case, restart_step
 
 TINY = dict(Nx=12, Ny=8, alpha=0.93, mu=0.3, relax_steps=3000, relax_stop="converged", relax_min=1000, rate=0.5,
             strain=0.06, out_every=250, restart_every=2000)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis.lammps_run import ROOT, lmp_binary, lmp_env, plugin_path
+from analysis.run.lammps_run import ROOT, lmp_binary, lmp_env, plugin_path
 
 pytestmark = pytest.mark.lammps
 

@@ -1,15 +1,15 @@
-"""analysis.window_study on a synthetic finished case: a crystal that melts a patch 0.012 strain after the first
+"""analysis.studies.window on a synthetic finished case: a crystal that melts a patch 0.012 strain after the first
 drop is glide for shorter windows and breakage from that window on, and a window past the end gives the
-reference class (analysis.classify): the class is read from the defect counts of the last frame inside the
+reference class (analysis.measures.classify): the class is read from the defect counts of the last frame inside the
 window."""
 import json
 
 import numpy as np
 
-from analysis.atom_types import BULK_TYPES
-from analysis.classify import classify_case
-from analysis.generator import build_atoms
-from analysis.window_study import truncated_classes
+from analysis.io.atom_types import BULK_TYPES
+from analysis.measures.classify import classify_case
+from analysis.reference.generator import build_atoms
+from analysis.studies.window import truncated_classes
 
 NX, NY, ALPHA, D = 24, 16, 0.93, 1.0e-3
 G_STAR, G_BREAK, RATE_STEP = 0.01, 0.022, 1e-6     # strain of the first drop, of the breakage; strain per step

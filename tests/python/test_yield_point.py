@@ -1,4 +1,4 @@
-"""analysis.yield_point: the first-drop yield rule on synthetic series with known answers, and on a real
+"""analysis.measures.yield_point: the first-drop yield rule on synthetic series with known answers, and on a real
 small run of the deck.
 
 Synthetic series: sigma_xy/E rises linearly to a peak at a known sample, drops, and goes on; Gaussian
@@ -16,9 +16,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
-from analysis.lammps_run import run_case  # noqa: E402
-from analysis.series import read_series, wall_mean  # noqa: E402
-from analysis.yield_point import DEFAULTS, estimate_noise, find_yield, yield_from_series, yield_report  # noqa: E402
+from analysis.run.lammps_run import run_case  # noqa: E402
+from analysis.io.series import read_series, wall_mean  # noqa: E402
+from analysis.measures.yield_point import DEFAULTS, estimate_noise, find_yield, yield_from_series, yield_report  # noqa: E402
 
 N = 400            # samples
 PEAK_INDEX = 200   # true yield sample
@@ -209,7 +209,7 @@ def test_real_run_yield(real_case):
     assert yp.index < yp.drop_index < len(series)
 
     # the CLI prints the same point as JSON (this deck ran without a yield rule: the defaults)
-    proc = subprocess.run([sys.executable, "-m", "analysis.yield_point", str(real_case / "shear.csv")],
+    proc = subprocess.run([sys.executable, "-m", "analysis.measures.yield_point", str(real_case / "shear.csv")],
                           cwd=str(ROOT), capture_output=True, text=True, timeout=60,
                           env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     assert proc.returncode == 0, proc.stderr
@@ -235,7 +235,7 @@ def test_start_ignores_the_dip_of_a_rate_step():
 
 
 def test_rule_of_a_rate_stepped_case_has_its_start(tmp_path):
-    from analysis.yield_point import yield_rule_of_case
+    from analysis.measures.yield_point import yield_rule_of_case
     (tmp_path / "log.lammps").write_text(
         'print "Yield search starts at strain ${approach_strain} (step ${approach_end}, rate stepping)"\n'
         "Yield search starts at strain 0.0190531 (step 8261, rate stepping)\n"
@@ -248,10 +248,10 @@ def test_every_way_of_asking_gives_the_case_rule(tmp_path):
     """The CLI on a case directory or on its shear.csv, case_report and the case's summary.json give the same
     first drop and glide peak, by the rule the deck logged (a 0.2 % drop here, which catches a 0.5 % slip the
     5 % default passes over); an explicit option overrides the deck's rule."""
-    from analysis.case_summary import summarize
-    from analysis.glide import peierls_strain
-    from analysis.series import COLUMNS, OPTIONAL_COLUMNS
-    from analysis.yield_point import case_report, main
+    from analysis.results.case_summary import summarize
+    from analysis.measures.glide import peierls_strain
+    from analysis.io.series import COLUMNS, OPTIONAL_COLUMNS
+    from analysis.measures.yield_point import case_report, main
     nx, ny = 150, 60
     gp = peierls_strain(nx, ny)
     g = np.arange(2001) * gp / 25
@@ -276,7 +276,7 @@ def test_every_way_of_asking_gives_the_case_rule(tmp_path):
     summary = summarize(tmp_path)["results"]
     assert summary["yield"]["sxy"] == from_dir["yield"]["sxy"]
     assert summary["glide_peak"] == from_dir["glide_peak"]
-    proc = subprocess.run([sys.executable, "-m", "analysis.yield_point", str(tmp_path)], cwd=str(tmp_path),
+    proc = subprocess.run([sys.executable, "-m", "analysis.measures.yield_point", str(tmp_path)], cwd=str(tmp_path),
                           capture_output=True, text=True, timeout=60, env={"PATH": "/usr/bin:/bin",
                                                                           "PYTHONPATH": str(ROOT)})
     assert proc.returncode == 0, proc.stderr

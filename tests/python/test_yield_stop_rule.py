@@ -1,4 +1,4 @@
-"""The deck's stop rule (inputs/include/yield_stop.lmp, fix yield/drop) and analysis.yield_point.find_yield are
+"""The deck's stop rule (inputs/include/yield_stop.lmp, fix yield/drop) and analysis.measures.yield_point.find_yield are
 one rule.
 
 LAMMPS runs the include file itself on synthetic wall stresses sigma_xy(gamma) given as formulas (one atom,
@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from lmp_helpers import INCLUDE, run_script
-from analysis.yield_point import find_yield
+from analysis.measures.yield_point import find_yield
 
 pytestmark = pytest.mark.lammps
 

@@ -1,0 +1,108 @@
+"""State of a case directory on disk: finished (done.json), resumable (a readable shear restart), or to be
+rerun; prepare_case makes an unfinished one ready to launch (docs/sweeps.md: resuming)."""
+import json
+import re
+import shutil
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+from ..io.files import write_json_atomic
+from .lammps_run import lmp_binary, plugin_path
+
+# a case's rate-stepped second pass lives in this subdirectory of the case (analysis.studies.second_pass)
+PASS2_DIR = "pass2"
+# where prepare_case moves an unfinished case directory that holds another case's variables
+MOVED_ASIDE = ".moved_aside"
+
+
+def read_done(case_dir):
+    """done.json as a dict if the case is complete (status 'complete'), else None."""
+    path = Path(case_dir) / "done.json"
+    try:
+        done = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return done if isinstance(done, dict) and done.get("status") == "complete" else None
+
+
+def is_finished(case_dir):
+    return read_done(case_dir) is not None
+
+
+def restart_step(path):
+    m = re.search(r"shear\.(\d+)\.restart$", str(path))
+    return int(m[1]) if m else -1
+
+
+def restart_readable(path, timeout=300):
+    """True if lmp can read the restart file back (a file cut short by a kill fails here)."""
+    path = Path(path)
+    if not path.is_file() or path.stat().st_size == 0:
+        return False
+    with tempfile.TemporaryDirectory(prefix="restart_check_") as tmp:
+        script = Path(tmp) / "in.check"
+        script.write_text(f"plugin load {plugin_path()}\nread_restart {path}\nprint \"RESTART_OK $(atoms)\"\n")
+        try:
+            proc = subprocess.run([lmp_binary(), "-in", str(script), "-log", "none", "-nocite", "-screen", "none"],
+                                  cwd=tmp, capture_output=True, text=True, timeout=timeout)
+        except (subprocess.TimeoutExpired, OSError):
+            return False
+        # with -screen none nothing is printed: the exit status tells
+        return proc.returncode == 0
+
+
+def prepare_case(case, log=print):
+    """Make an unfinished case ready to launch. Returns the variables to run it with (adds resume/restart_file
+    for a resumable one). Cleans a case directory that cannot be resumed. A case dict's 'seed_files' (paths)
+    are copied into a directory that starts from scratch (a second pass starts from its first pass's files)."""
+    cdir = Path(case["dir"])
+    variables = dict(case["variables"])
+    record = {k: case[k] for k in ("name", "preset", "deck", "variables")}
+    if cdir.exists():
+        old = None
+        try:
+            old = json.loads((cdir / "case.json").read_text())
+        except (OSError, ValueError):
+            pass
+        if old is not None and old.get("variables") != case["variables"]:
+            # an unfinished case of another preset or --set: kept, out of the sweep's way (case_dirs skips it)
+            aside = cdir.parent / MOVED_ASIDE / f"{cdir.name}.{time.strftime('%Y%m%dT%H%M%S')}"
+            aside.parent.mkdir(exist_ok=True)
+            cdir.rename(aside)
+            log(f"sweep: {case['name']}: its directory held an unfinished case with other variables "
+                f"({old.get('variables')}); moved aside to {aside}")
+            return prepare_case(case, log=log)
+        restarts = sorted(cdir.glob("shear.*.restart"), key=restart_step, reverse=True)
+        chosen = None
+        if (cdir / "shear_start.lmp").exists() and (cdir / "relax.csv").exists():
+            for r in restarts:
+                if restart_readable(r):
+                    chosen = r
+                    break
+                log(f"sweep: {case['name']}: restart file {r.name} is not readable; deleting it")
+                r.unlink()
+        if chosen is not None:
+            log(f"sweep: {case['name']}: resuming from {chosen.name}")
+            for stale in ("final.restart", "failed.json", "summary.json"):
+                (cdir / stale).unlink(missing_ok=True)
+            variables.update(resume="yes", restart_file=str(chosen))
+        else:
+            if any(p.name != "case.json" for p in cdir.iterdir()):
+                log(f"sweep: {case['name']}: interrupted before any readable restart; rerunning from scratch")
+            shutil.rmtree(cdir)
+    cdir.mkdir(parents=True, exist_ok=True)
+    for src in case.get("seed_files", ()):
+        if not (cdir / Path(src).name).exists():
+            shutil.copy2(src, cdir)
+    write_json_atomic(record, cdir / "case.json")
+    variables["outdir"] = str(cdir)
+    variables["plugin"] = plugin_path()
+    return variables
+
+
+def case_dirs(out):
+    """Case directories under out (those with a case.json), sorted by name."""
+    out = Path(out)
+    return sorted(p.parent for p in out.glob("*/case.json"))

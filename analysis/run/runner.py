@@ -1,0 +1,198 @@
+"""Running a sweep: launch every unfinished case through LAMMPS partitions (analysis.run.launch), follow
+the partitions' screen files, summarise each case as it finishes, record failed cases, relaunch the
+interrupted ones (docs/sweeps.md)."""
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from ..io.files import write_json_atomic, write_text_atomic
+from .cases import is_finished, prepare_case
+from .lammps_run import lmp_env
+from .launch import layout, launch_command, write_driver
+
+
+class SweepInterrupted(RuntimeError):
+    pass
+
+
+def _tail(path, nbytes=16384):
+    try:
+        with open(path, "rb") as fh:
+            fh.seek(0, os.SEEK_END)
+            size = fh.tell()
+            fh.seek(max(0, size - nbytes))
+            return fh.read().decode(errors="replace")
+    except OSError:
+        return ""
+
+
+def map_in_processes(fn, items, workers=None):
+    """[(fn(item), None) or (None, exception)] for each item, in up to `workers` processes (default: one
+    per core; one: in this process). The summaries and second-pass plans between two launches are CPU-bound
+    Python of a second or less each, run while the cores are otherwise idle."""
+    items = list(items)
+    workers = min(len(items), workers or os.cpu_count() or 1)
+
+    def one(item):
+        try:
+            return fn(item), None
+        except Exception as exc:   # noqa: BLE001 - the caller decides per item
+            return None, exc
+
+    if workers <= 1:
+        return [one(item) for item in items]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = [pool.submit(fn, item) for item in items]
+        out = []
+        for fut in futures:
+            exc = fut.exception()
+            out.append((None, exc) if exc is not None else (fut.result(), None))
+        return out
+
+
+def failed_cases(work, k):
+    """{case name: error text} of every case whose block in a partition's screen (from its SWEEP_CASE_BEGIN to
+    the next one) shows an ERROR line: a case stopped by the deck's checks (which then returns to the driver)
+    or by a LAMMPS error (which aborts every partition)."""
+    out = {}
+    for p in range(k):
+        path = Path(work) / f"screen.partition.{p}"
+        if not path.exists():
+            continue
+        text = path.read_text(errors="replace")
+        begins = list(re.finditer(r"^SWEEP_CASE_BEGIN (\S+)", text, re.M))
+        for b, nxt in zip(begins, begins[1:] + [None]):
+            block = text[b.end():nxt.start() if nxt else len(text)]
+            err = re.search(r"^ERROR.*$", block, re.M)
+            if err:
+                out[b[1]] = err[0]
+    return out
+
+
+def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True, max_launches=None, log=None,
+              summarize=None, prune_restarts=True, launcher=None):
+    """Run every unfinished case of `cases` (make_case dicts) to completion. Returns {'finished': [...],
+    'failed': {name: error}, 'launches': n}. Resumable: see the module docstring.
+
+    summarize: None, or a function of a finished case's directory (analysis.results.sweep.ensure_summary, which
+    the layers above pass in: running a case does not depend on how its results are read), called once per
+    finished case in worker processes, so a module-level function."""
+    log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
+    if not cases:
+        return {"finished": [], "failed": {}, "launches": 0}
+    out_root = Path(cases[0]["dir"]).parent
+    work = Path(work) if work else out_root / ".sweep"
+    work.mkdir(parents=True, exist_ok=True)
+    failed = {}
+    launches = 0
+    names = [c["name"] for c in cases]
+    if len(set(names)) != len(names):
+        raise ValueError("duplicate case names in a sweep")
+    bar = None
+    if progress:
+        try:
+            from tqdm import tqdm
+            bar = tqdm(total=len(cases), initial=sum(is_finished(c["dir"]) for c in cases), unit="case",
+                       desc="sweep", file=sys.stderr, dynamic_ncols=True, mininterval=0.5)
+        except ImportError:
+            bar = None
+    seen_done = {c["name"] for c in cases if is_finished(c["dir"])}
+    summarized = set()
+
+    # a case's summary (classifier, psi6 from its snapshots) takes seconds of CPU: while a launch runs, only
+    # where it leaves a core free; else after the launch (on 2 cores it slowed 2-rank cases 1.7x)
+    summarize_while_running = (os.cpu_count() or 1) > nprocs
+
+    def harvest(running=False):
+        todo = []
+        for c in cases:
+            if c["name"] in seen_done and c["name"] in summarized:
+                continue
+            if is_finished(c["dir"]):
+                if c["name"] not in seen_done:
+                    seen_done.add(c["name"])
+                    if bar is not None:
+                        bar.update(1)
+                if summarize is not None and c["name"] not in summarized and not (running and not summarize_while_running):
+                    if prune_restarts and not c.get("keep_restarts"):
+                        # the case is complete (done.json is the deck's last write): its intermediate
+                        # restart files are no longer needed (final.restart stays), unless a second pass
+                        # starts from one (analysis.studies.second_pass prunes them then)
+                        for r in Path(c["dir"]).glob("shear.*.restart"):
+                            r.unlink(missing_ok=True)
+                    todo.append(c)
+        # while a launch runs, only on the cores it leaves free
+        free = (os.cpu_count() or 1) - (nprocs if running else 0)
+        for c, (_, exc) in zip(todo, map_in_processes(summarize, [c["dir"] for c in todo], max(1, free))):
+            if isinstance(exc, SweepInterrupted):
+                raise exc              # a signal during a summary stops the sweep, as anywhere else
+            if exc is not None:        # a summary failure must not stop the sweep
+                log(f"sweep: {c['name']}: summary failed: {exc}")
+            summarized.add(c["name"])
+
+    harvest()
+    proc = None
+
+    def stop(signum, frame):
+        if proc is not None and proc.poll() is None:
+            proc.terminate()
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+        raise SweepInterrupted(f"signal {signum}")
+
+    old_handlers = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        while True:
+            todo = [c for c in cases if not is_finished(c["dir"]) and c["name"] not in failed]
+            if not todo or (max_launches is not None and launches >= max_launches):
+                break
+            k, m = layout(nprocs, partitions, len(todo))
+            launch = [(c, prepare_case(c, log=log)) for c in todo]
+            for f in list(work.glob("screen.partition.*")) + list(work.glob("log.partition.*")) + \
+                    list(work.glob("tmp.lammps.variable*")):
+                f.unlink()
+            driver = write_driver(work, launch)
+            cmd = launch_command(driver, k * m, k, m, launcher)
+            write_text_atomic(" ".join(cmd) + "\n", work / "command.txt")
+            env = lmp_env()
+            launches += 1
+            if bar is not None:
+                bar.set_postfix_str(f"launch {launches}: {len(todo)} cases, {k}x{m}")
+            with open(work / "mpirun.out", "w") as out_fh:
+                proc = subprocess.Popen(cmd, cwd=str(work), stdout=out_fh, stderr=subprocess.STDOUT, env=env)
+                while proc.poll() is None:
+                    time.sleep(poll)
+                    harvest(running=True)
+                rc = proc.wait()
+            proc = None
+            harvest()
+            for name, err in failed_cases(work, k).items():
+                c = next((c for c in cases if c["name"] == name), None)
+                if c is None or is_finished(c["dir"]):
+                    continue
+                failed[name] = err
+                write_json_atomic({"case": name, "error": err, "launch": launches, "mpirun_rc": rc,
+                                   "time": time.strftime("%Y-%m-%dT%H:%M:%S")}, Path(c["dir"]) / "failed.json")
+                log(f"sweep: {name} failed: {err}")
+            if rc != 0 and not failed_cases(work, k):
+                remaining = [c["name"] for c in cases if not is_finished(c["dir"])]
+                if remaining:
+                    tail = _tail(work / "mpirun.out", 3000)
+                    log(f"sweep: mpirun exited {rc} with {len(remaining)} case(s) unfinished\n{tail}")
+                    if launches >= 3 and not any(is_finished(c["dir"]) for c in todo):
+                        log("sweep: three launches in a row made no progress; giving up")
+                        break
+    finally:
+        for s, h in old_handlers.items():
+            signal.signal(s, h)
+        if bar is not None:
+            bar.close()
+    finished = [c["name"] for c in cases if is_finished(c["dir"])]
+    return {"finished": finished, "failed": failed, "launches": launches}
