@@ -1,8 +1,8 @@
 """python3 -m analysis COMMAND [ARGS...]: one command line for every analysis tool (scripts/analysis runs it with
 Debian's /usr/bin/python3 from any working directory).
 
-Each command is a module's own command line, imported only when called; `python3 -m analysis COMMAND --help`
-shows its options. The module entry points (`python3 -m analysis yield ...`) work as before.
+Each command is one module of analysis/cli/, imported only when called, whose main(argv) parses the options and
+calls the layers below; `python3 -m analysis COMMAND --help` shows its options.
 """
 import importlib
 import importlib.util
@@ -12,18 +12,18 @@ import sys
 # checks that every module with a main() is here)
 COMMANDS = {
     "sweep": "analysis.cli.sweep",
-    "summary": "analysis.results.case_summary",
-    "yield": "analysis.measures.yield_point",
-    "plots": "analysis.figures.case",
-    "animate": "analysis.figures.animate",
-    "figures": "analysis.figures.paper",
-    "claims": "analysis.results.claims",
-    "grid-tables": "analysis.results.grid_tables",
-    "rate-study": "analysis.studies.rate",
-    "glide-study": "analysis.studies.glide",
-    "window-study": "analysis.studies.window",
-    "generator": "analysis.reference.generator",
-    "force-law": "analysis.reference.force_law",
+    "summary": "analysis.cli.summary",
+    "yield": "analysis.cli.yield_point",
+    "plots": "analysis.cli.plots",
+    "animate": "analysis.cli.animate",
+    "figures": "analysis.cli.figures",
+    "claims": "analysis.cli.claims",
+    "grid-tables": "analysis.cli.grid_tables",
+    "rate-study": "analysis.cli.rate_study",
+    "glide-study": "analysis.cli.glide_study",
+    "window-study": "analysis.cli.window_study",
+    "generator": "analysis.cli.generator",
+    "force-law": "analysis.cli.force_law",
     "reference": "analysis.cli.reference_pages",
 }
 

@@ -10,25 +10,21 @@ CLI:  /usr/bin/python3 -m analysis animate CASE_DIR [--out FILE] [--frames N] [-
 Defaults: CASE_DIR/shear.mp4, at most 200 frames evenly spread over shear.dump, 12 frames/s, 1280 px wide
 (height from the box: 840 px for the paper's 150 x 60 crystal); progress on stderr.
 """
-import argparse
-import json
 import shutil
 import sys
 import time
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+from matplotlib import animation
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib import animation  # noqa: E402
-
-from ..io.dump import frame_steps, iter_dump_steps  # noqa: E402
-from ..io.series import gamma_at_step, read_series, wall_mean  # noqa: E402
-from ..measures.core import find_core  # noqa: E402
-from .discs import MM, CoreMarker, DiscArtist, contact_counts, image_slots  # noqa: E402
-from .paper import case_params  # noqa: E402
+from ..io.dump import frame_steps, iter_dump_steps
+from ..io.series import gamma_at_step, read_series, wall_mean
+from ..measures.core import find_core
+from .discs import MM, CoreMarker, DiscArtist, contact_counts, image_slots
+from .paper import case_params
+from .style import plt
 
 DPI = 100
 
@@ -157,31 +153,3 @@ def animate_case(case_dir, out=None, n_frames=200, fps=12, width_px=1280, fmt=No
     size = (int(round(width_in * DPI)), int(round(height_in * DPI)))
     return {"out": str(out), "format": fmt, "frames": done, "seconds": round(time.perf_counter() - t0, 2),
             "size": list(size)}
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m analysis animate",
-                                 description="MP4 (or GIF) of a case's shear run from shear.dump and shear.csv.")
-    ap.add_argument("case", help="case directory")
-    ap.add_argument("--out", help="output file (default CASE/shear.mp4, or .gif without ffmpeg)")
-    ap.add_argument("--frames", type=int, default=200, help="at most this many frames (default 200)")
-    ap.add_argument("--fps", type=float, default=12.0)
-    ap.add_argument("--width", type=int, default=1280, help="width in pixels (default 1280)")
-    ap.add_argument("--format", choices=["mp4", "gif"], help="default: from --out, else mp4 if ffmpeg exists")
-    ap.add_argument("--from-strain", type=float, help="only the frames at shear strain >= this")
-    ap.add_argument("--quiet", action="store_true", help="no progress lines")
-    args = ap.parse_args(argv)
-    if args.frames < 1:
-        ap.error("--frames must be >= 1")
-    try:
-        info = animate_case(args.case, out=args.out, n_frames=args.frames, fps=args.fps, width_px=args.width,
-                            fmt=args.format, progress=not args.quiet, from_strain=args.from_strain)
-    except AnimationError as exc:
-        print(f"animate: {exc}", file=sys.stderr)
-        return 1
-    print(json.dumps(info, indent=2))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

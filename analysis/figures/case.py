@@ -10,28 +10,18 @@ CLI:  /usr/bin/python3 -m analysis plots runs/case [--all-frames]
 writes runs/case/series.png, relaxed.png (relaxed.dump) and shear_last.png (last frame of shear.dump);
 with --all-frames also shear_step<step>.png for every frame of shear.dump.
 """
-import argparse
-import json
-import sys
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import EllipseCollection  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
-
-from ..io.dump import read_dump  # noqa: E402
-from ..io.series import gamma_at_step, read_series, wall_mean  # noqa: E402
-from ..measures.core import BULK_TYPES, find_core  # noqa: E402
-from ..measures.yield_point import case_report, yield_from_series  # noqa: E402
-
-COLOURS = {"six": "#f5d000", "fewer": "#d62728", "more": "#1f5fd6", "wall": "#9a9a9a"}
-MM = 1.0e3  # plots are in mm (the dumps are SI)
-
+from ..io.dump import read_dump
+from ..io.series import gamma_at_step, read_series, wall_mean
+from ..measures.core import find_core
+from ..measures.yield_point import case_report, yield_from_series
+from .discs import COLOURS, MM, DiscArtist, contact_counts
+from .style import plt
 
 def plot_series(series, out_png, yield_point="auto", title=None, peak=None):
     """Three panels against gamma: sigma_xy/E and sigma_yy/E (top wall, bottom wall, mean) and Zbar,
@@ -80,18 +70,6 @@ def plot_series(series, out_png, yield_point="auto", title=None, peak=None):
     return yield_point
 
 
-def _colours(frame):
-    c = frame["columns"]
-    bulk = np.isin(c["type"], BULK_TYPES)
-    z = np.rint(c["c_coord"]) if "c_coord" in c else np.full(len(c["type"]), 6.0)
-    colours = np.empty(len(z), dtype=object)
-    colours[:] = COLOURS["wall"]
-    colours[bulk & (z == 6)] = COLOURS["six"]
-    colours[bulk & (z < 6)] = COLOURS["fewer"]
-    colours[bulk & (z > 6)] = COLOURS["more"]
-    return colours, bulk, z
-
-
 def plot_snapshot(frame, out_png, title=None, core="auto", width_in=None):
     """Particles of one dump frame as circles of their true radius (mm), periodic images at the x edges,
     coloured by contact number; the core (find_core, or a Core passed in, or None) marked with ⊥.
@@ -99,15 +77,6 @@ def plot_snapshot(frame, out_png, title=None, core="auto", width_in=None):
     c = frame["columns"]
     (xlo, xhi), (ylo, yhi) = frame["box"][0], frame["box"][1]
     length = xhi - xlo
-    x, y, r = c["x"], c["y"], c["radius"]
-    colours, bulk, z = _colours(frame)
-    # periodic images of particles that stick out of the box in x
-    xs, ys, rs, cs = [x], [y], [r], [colours]
-    for shift, sel in ((length, x - r < xlo), (-length, x + r > xhi)):
-        xs.append(x[sel] + shift); ys.append(y[sel]); rs.append(r[sel]); cs.append(colours[sel])
-    x_all, y_all, r_all = np.concatenate(xs) * MM, np.concatenate(ys) * MM, np.concatenate(rs) * MM
-    c_all = np.concatenate(cs)
-
     aspect = (yhi - ylo) / length
     width_in = width_in or (12.0 if length > 0.05 else 8.0)
     height_in = width_in * aspect + 1.3
@@ -117,13 +86,7 @@ def plot_snapshot(frame, out_png, title=None, core="auto", width_in=None):
     ax = fig.add_axes([0.07, legend_h + 0.55 / height_in, 0.91, 1.0 - legend_h - 0.85 / height_in])
     leg_ax = fig.add_axes([0.0, 0.0, 1.0, legend_h])
     leg_ax.axis("off")
-    coll = EllipseCollection(2 * r_all, 2 * r_all, np.zeros_like(r_all), units="xy", offsets=np.c_[x_all, y_all],
-                             offset_transform=ax.transData, facecolors=list(c_all), edgecolors="k",
-                             linewidths=0.3)
-    ax.add_collection(coll)
-    ax.set_xlim(xlo * MM, xhi * MM)
-    ax.set_ylim(ylo * MM, yhi * MM)
-    ax.set_aspect("equal")
+    DiscArtist(ax, frame, edge_width=0.3)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     if isinstance(core, str) and core == "auto":
@@ -141,7 +104,7 @@ def plot_snapshot(frame, out_png, title=None, core="auto", width_in=None):
     else:
         handles.append(Line2D([], [], ls="none", label="no core found"))
     leg_ax.legend(handles=handles, loc="center", ncol=len(handles), fontsize=9, frameon=False)
-    nz = {k: int(np.sum(bulk & sel)) for k, sel in (("six", z == 6), ("fewer", z < 6), ("more", z > 6))}
+    nz = contact_counts(frame)
     ax.set_title((title or f"timestep {frame['timestep']}")
                  + f"   (bulk: {nz['six']} with 6, {nz['fewer']} fewer, {nz['more']} more contacts)", fontsize=9)
     fig.savefig(out_png, dpi=120)
@@ -180,23 +143,3 @@ def case_plots(case_dir, all_frames=False):
             plot_snapshot(f, out, title=f"{case.name}: shear, timestep {f['timestep']}{gtxt}")
             written[out.stem] = out
     return written
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m analysis plots", description="PNG plots of a case directory.")
-    ap.add_argument("case", help="case directory (shear.csv, relaxed.dump, shear.dump)")
-    ap.add_argument("--all-frames", action="store_true", help="also one PNG per frame of shear.dump")
-    args = ap.parse_args(argv)
-    if not Path(args.case).is_dir():
-        print(f"plots: {args.case} is not a directory", file=sys.stderr)
-        return 2
-    written = case_plots(args.case, all_frames=args.all_frames)
-    if not written:
-        print(f"plots: nothing to plot in {args.case} (no shear.csv, relaxed.dump or shear.dump)", file=sys.stderr)
-        return 1
-    print(json.dumps({k: str(v) for k, v in written.items()}, indent=2))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -15,9 +15,8 @@ from matplotlib.collections import EllipseCollection
 from matplotlib.colors import to_rgba
 
 from ..io.atom_types import BULK_TYPES
+from .style import COLOURS, MM
 
-MM = 1.0e3
-COLOURS = {"six": "#f5d000", "fewer": "#d62728", "more": "#1f5fd6", "wall": "#9a9a9a"}
 _RGBA = {k: np.array(to_rgba(v)) for k, v in COLOURS.items()}
 OFFSCREEN = -1.0e9   # where unused periodic-image slots are parked
 

@@ -14,26 +14,21 @@ PATH: a sweep output directory (case directories named like a0.93_mu0.1, analysi
 case directories themselves. Writes fig1b.png, fig2a.png, figS1.png into --out (default: the first PATH if it
 is a sweep directory, else the parent of the first case) and prints {figure: path} as JSON.
 """
-import argparse
 import json
 import re
-import sys
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
-
-from ..io.dump import frame_steps, iter_dump_steps, last_frame  # noqa: E402
-from ..io.lammps_log import deck_parameters  # noqa: E402
-from ..io.series import gamma_at_step, read_series, wall_mean  # noqa: E402
-from ..measures.core import find_core  # noqa: E402
-from ..measures.defects import find_defects  # noqa: E402
-from .discs import COLOURS, MM, DiscArtist, draw_defects  # noqa: E402
+from ..io.dump import frame_steps, iter_dump_steps, last_frame
+from ..io.lammps_log import deck_parameters
+from ..io.series import gamma_at_step, read_series, wall_mean
+from ..measures.core import find_core
+from ..measures.defects import find_defects
+from .discs import COLOURS, MM, DiscArtist, draw_defects
+from .style import plt
 
 NAME_RE = re.compile(r"^a(?P<alpha>[0-9.eE+-]+)_mu(?P<mu>[0-9.eE+-]+)$")
 
@@ -291,30 +286,3 @@ def make(which, paths, out=None, gamma=0.13, mu=0.1, window=None, dpi=150):
             raise ValueError(f"unknown figure {name}")
         done[name] = {"png": str(png), "panels": panels}
     return done
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m analysis figures",
-                                 description="Figs. 1b, 2a and S1 of the paper from case directories.")
-    ap.add_argument("figure", choices=["fig1b", "fig2a", "figS1", "all"])
-    ap.add_argument("paths", nargs="+", help="sweep output directory or case directories")
-    ap.add_argument("--out", help="output directory (default: the sweep directory / the cases' parent)")
-    ap.add_argument("--gamma", type=float, default=0.13, help="fig2a: target strain (default 0.13)")
-    ap.add_argument("--mu", type=float, default=0.1, help="fig1b, figS1: the mu of the case per alpha")
-    ap.add_argument("--window", type=float, default=None,
-                    help="fig1b, fig2a: show this many lattice spacings of x around the core (default: all)")
-    ap.add_argument("--dpi", type=int, default=150)
-    args = ap.parse_args(argv)
-    which = ["fig1b", "fig2a", "figS1"] if args.figure == "all" else [args.figure]
-    try:
-        done = make(which, args.paths, out=args.out, gamma=args.gamma, mu=args.mu, window=args.window,
-                    dpi=args.dpi)
-    except FigureError as exc:
-        print(f"figures_paper: {exc}", file=sys.stderr)
-        return 1
-    print(json.dumps(done, indent=2, default=str))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

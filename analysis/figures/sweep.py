@@ -12,15 +12,12 @@ Used by `python3 -m analysis sweep figures --out OUT`.
 import json
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..io.series import read_series, wall_mean  # noqa: E402
-from ..measures.coordination import zbar_trace  # noqa: E402
-from ..results.sweep import aggregate, muc_from_grid, read_results  # noqa: E402
+from ..io.series import read_series, wall_mean
+from ..measures.coordination import zbar_trace
+from ..results.sweep import aggregate, muc_from_grid, read_results
+from .style import plt
 
 
 def _rows(out, csv_path=None):

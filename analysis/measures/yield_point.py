@@ -34,11 +34,8 @@ CLI:  /usr/bin/python3 -m analysis yield runs/case [--drop-frac 0.05 ...]  (prin
 the glide peak by the case's own rule, as its summary.json has them; a CSV outside a case directory, with no
 'Yield rule:' line in a log.lammps beside it, gets the defaults below)
 """
-import argparse
-import json
 import math
 import re
-import sys
 from pathlib import Path
 from dataclasses import asdict, dataclass
 
@@ -274,32 +271,3 @@ def case_report(path, **overrides):
     out = yield_report(csv_path, Nx=p.get("Nx"), Ny=p.get("Ny"), **rule)
     out["rule_source"] = "deck" if deck_rule else "defaults"
     return out
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m analysis yield",
-                                 description="First drop and glide peak of a case (JSON on stdout), by the rule "
-                                             "the case's deck ran with unless overridden.")
-    ap.add_argument("case", help="a case directory, or its shear.csv")
-    ap.add_argument("--drop-frac", type=float, default=None,
-                    help=f"relative drop below the running maximum (default: the deck's, else {DEFAULTS['drop_frac']})")
-    ap.add_argument("--noise-k", type=float, default=None,
-                    help=f"noise floor in units of the early-run noise estimate, instead of the deck's yield_floor "
-                         f"(default {DEFAULTS['noise_k']} where the deck has no floor)")
-    ap.add_argument("--abs-threshold", type=float, default=None,
-                    help="absolute floor in sigma/E, replacing noise_k*noise (default: the deck's yield_floor)")
-    ap.add_argument("--min-drop-samples", type=int, default=None,
-                    help=f"consecutive samples the drop must last (default {DEFAULTS['min_drop_samples']})")
-    args = ap.parse_args(argv)
-    try:
-        report = case_report(args.case, drop_frac=args.drop_frac, noise_k=args.noise_k,
-                             abs_threshold=args.abs_threshold, min_drop_samples=args.min_drop_samples)
-    except (OSError, ValueError, KeyError) as exc:
-        print(f"yield_point: {args.case}: {exc}", file=sys.stderr)
-        return 2
-    print(json.dumps(report, indent=2))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -29,9 +29,7 @@ release_convention() names the one of a release of scripts/lammps-releases).
 
 CLI:  /usr/bin/python3 -m analysis generator --Nx 20 --Ny 10 --alpha 0.93 -o conf.data
 """
-import argparse
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -178,32 +176,3 @@ def write_data(path, Nx, Ny, alpha, d=1.0e-3, rho=1000.0, dislocation=True, type
         lines.append(f"{ids[i]} {typ[i]} {float(d)!r} {dens!r} {float(pos[i, 0])!r} {float(pos[i, 1])!r} 0.0")
     Path(path).write_text("\n".join(lines) + "\n")
     return atoms
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m analysis generator",
-                                 description="Write the dislocated bicrystal as a LAMMPS data file (atom_style sphere).")
-    ap.add_argument("--Nx", type=int, required=True)
-    ap.add_argument("--Ny", type=int, required=True)
-    ap.add_argument("--alpha", type=float, required=True)
-    ap.add_argument("--d", type=float, default=1.0e-3, help="diameter [m] (default %(default)s)")
-    ap.add_argument("--rho", type=float, default=1000.0, help="density [kg/m^3] (default %(default)s)")
-    ap.add_argument("--dislocation", choices=("yes", "no"), default="yes")
-    ap.add_argument("--types", type=int, nargs=3, default=TYPES, metavar=("BULK", "BOTTOM", "TOP"))
-    ap.add_argument("--mass-convention", choices=CONVENTIONS, default="volume",
-                    help="how the LAMMPS reading the file turns density into mass (4Jul2026: volume, "
-                         "29Sep2021 and 4Feb2025: volume-computed)")
-    ap.add_argument("-o", "--output", required=True)
-    args = ap.parse_args(argv)
-    try:
-        atoms = write_data(args.output, args.Nx, args.Ny, args.alpha, args.d, args.rho, args.dislocation == "yes",
-                           tuple(args.types), args.mass_convention, ntypes=max(3, *args.types))
-    except (ValueError, RuntimeError) as exc:
-        print(f"generator: {exc}", file=sys.stderr)
-        return 2
-    print(f"{args.output}: {len(atoms)} atoms")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -10,15 +10,13 @@ Prints, per claim, the numbers a verdict rests on (markdown):
   5  sigma*_xy/sigma*_yy = slope*mu + offset fitted over the same glide cases
   6  control crystal against the dislocated one at the same (alpha, mu)
 """
-import argparse
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 
 from ..measures.classify import CLASS_BREAK
-from .sweep import muc_from_grid, read_results
+from .sweep import muc_from_grid
 
 CONSTANT_MU_MAX = 1e-3       # the constant (Peierls) regime: mu <= this
 LINEAR_MU_MIN = 0.03         # the linear regime starts here (and ends at mu_c)
@@ -103,16 +101,3 @@ def report(rows, muc_dir=None):
                          f"dislocated {float(twin[0]['sigma_xy_star_over_E']):.3g} "
                          f"({float(c['sigma_xy_star_over_E']) / float(twin[0]['sigma_xy_star_over_E']):.0f}x)")
     return "\n".join(lines)
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m analysis claims", description=__doc__.split("\n\n")[0])
-    ap.add_argument("csv")
-    ap.add_argument("--muc-dir")
-    args = ap.parse_args(argv)
-    print(report(read_results(args.csv), args.muc_dir))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

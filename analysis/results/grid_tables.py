@@ -9,11 +9,9 @@ is the glide peak; in brackets sigma_xy,max/E where there is no first drop), the
 drop fractions; Z-bar at the start and end of the shear; the wall time per case and its relaxation + shear
 steps. Numbers to 3 significant digits, '–' where the quantity is undefined.
 """
-import argparse
-import sys
 
 from ..run.presets import DEFAULT_ALPHAS, DEFAULT_MUS
-from .sweep import EVENT_GLIDE_PEAK, read_results
+from .sweep import EVENT_GLIDE_PEAK
 
 CLASS_LETTER = {"glide": "G", "breakage": "B", "no-yield": "N"}
 
@@ -99,18 +97,3 @@ def pivot(grid, cell, alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS):
 def grid_tables(rows, alphas=DEFAULT_ALPHAS, mus=DEFAULT_MUS):
     grid = grid_rows(rows, alphas, mus)
     return "\n\n".join(f"**{title}**\n\n{pivot(grid, cell, alphas, mus)}" for title, cell in TABLES) + "\n"
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m analysis grid-tables", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("csv")
-    ap.add_argument("--alphas", nargs="+", type=float, default=list(DEFAULT_ALPHAS))
-    ap.add_argument("--mus", nargs="+", type=float, default=list(DEFAULT_MUS))
-    args = ap.parse_args(argv)
-    sys.stdout.write(grid_tables(read_results(args.csv), tuple(args.alphas), tuple(args.mus)))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -11,17 +11,15 @@ table (alpha down, mu across: the ratio and, in brackets, its spread over window
 and the cases left out with the reason; --csv writes one row per measured case; --plot draws, per measured
 case, the core's displacement in sites and the wall sigma_xy/E against the Peierls periods since the first drop.
 """
-import argparse
 import csv
 import io
-import sys
 from pathlib import Path
 
 import numpy as np
 
 from ..io.files import write_text_atomic
 from ..io.series import read_series, wall_mean
-from ..measures.glide import WINDOW_PERIODS, glide_measures, glide_onset
+from ..measures.glide import glide_measures, glide_onset
 from ..run.cases import case_dirs, is_finished
 from ..results.sweep import ensure_summary
 
@@ -88,33 +86,6 @@ def markdown(rows):
     return "\n".join(lines)
 
 
-def plot_tracks(rows, path):
-    """The measured cases' core displacement (sites) and wall sigma_xy/E against Peierls periods since the drop."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from ..measures.glide import peierls_strain
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    for r in rows:
-        series = read_series(Path(r["dir"]) / "shear.csv")
-        g, x = np.asarray(series["gamma"], float), np.asarray(series["core_x"], float)
-        i0 = int(np.argmin(np.abs(g - r["gamma_star"])))
-        periods = (g[i0:] - g[i0]) / peierls_strain(r["Nx"], r["Ny"])
-        sites = (x[i0:] - x[i0]) / r["b"]
-        label = f"α = {r['alpha']:g}, μ = {r['mu']:g}"
-        top.plot(periods, sites, lw=1, label=label)
-        bottom.plot(periods, wall_mean(series)[0][i0:], lw=1, label=label)
-    top.set_ylabel("core displacement [sites]")
-    bottom.set_ylabel("σ_xy / E (wall mean)")
-    bottom.set_xlabel("Peierls periods since the first drop")
-    top.legend(fontsize=8)
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    plt.close(fig)
-    Path(path).write_bytes(buf.getvalue())
-
-
 def write_csv(rows, path):
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=COLUMNS, extrasaction="ignore", lineterminator="\n")
@@ -122,32 +93,3 @@ def write_csv(rows, path):
     for r in rows:
         w.writerow({k: ("" if r.get(k) is None else r[k]) for k in COLUMNS})
     write_text_atomic(buf.getvalue(), path)
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m analysis glide-study", description=__doc__.split("\n\n")[0])
-    ap.add_argument("dirs", nargs="+", type=Path, help="sweep directories")
-    ap.add_argument("--csv", type=Path, help="write one row per measured case here")
-    ap.add_argument("--plot", type=Path, help="draw the measured cases' core tracks and stress here (PNG)")
-    args = ap.parse_args(argv)
-    for d in args.dirs:
-        if not d.is_dir():
-            ap.error(f"{d} is not a directory")
-    rows, skipped = study(args.dirs)
-    if not rows:
-        print("glide_study: no glide case with a tracked core (core_x) found", file=sys.stderr)
-        return 1
-    print(f"v_d / (N_x v_w) over the glide; in brackets its spread (std) over windows of {WINDOW_PERIODS} "
-          "Peierls periods\n")
-    print(markdown(rows))
-    for name, why in skipped:
-        print(f"glide_study: {name} left out: {why}", file=sys.stderr)
-    if args.csv:
-        write_csv(rows, args.csv)
-    if args.plot:
-        plot_tracks(rows, args.plot)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -25,9 +25,7 @@ measured too. Errors are against the paper's rate where the block has it, else a
 Case names: a<alpha>_mu<mu>_r<rate>[_jump]. Cases run through the sweep's partition runner, so an
 interrupted study resumes where it stopped.
 """
-import argparse
 import csv
-import sys
 from pathlib import Path
 
 from ..io.series import read_series, wall_mean
@@ -36,8 +34,6 @@ from ..measures.glide import peierls_strain
 from ..measures.yield_point import find_yield, yield_rule_of_case
 from ..run.cases import read_done
 from ..run.presets import CLASS_SHEAR, DECK_FAST, fmt_num
-from ..run.runner import run_cases
-from ..results.sweep import ensure_summary
 from .second_pass import stepped_pass
 
 ALPHAS = (0.91, 0.93, 0.95, 0.97, 0.99)
@@ -192,118 +188,3 @@ def stepping_table(out, alphas, mus, fast, slow, kappa, settle=0.0):
     return rows
 
 
-def figures(out, dest, alphas=ALPHAS, mus=MUS, rates=RATES):
-    """rate_convergence.png (sigma*_xy/E against rate, per mu and alpha) and start_mu0.png (sigma_xy(gamma) at
-    mu = 0, alpha = 0.93, ramped and jump starts at the fastest and the paper's rate). Returns the paths."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    out, dest = Path(out), Path(dest)
-    dest.mkdir(parents=True, exist_ok=True)
-    rows = table(out, alphas=alphas, mus=mus, rates=rates)
-    fig, axes = plt.subplots(1, len(mus), figsize=(4.2 * len(mus), 3.6), constrained_layout=True, squeeze=False)
-    axes = axes[0]
-    for ax, m in zip(axes, mus):
-        for a in alphas:
-            for start, style in (("ramp", "o-"), ("jump", "x--")):
-                pts = sorted((r["rate"], r["sigma_xy_star_over_E"]) for r in rows if r["alpha"] == a and
-                             r["mu"] == m and r["start"] == start and r["sigma_xy_star_over_E"] is not None)
-                if pts:
-                    ax.plot(*zip(*pts), style, ms=4, label=f"α = {a}" + (" (jump)" if start == "jump" else ""))
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("shear rate [1/s]")
-        ax.set_title(f"μ = {m:g}")
-    axes[0].set_ylabel("σ*_xy / E (first drop)")
-    axes[0].legend(fontsize=6)
-    paths = [dest / "rate_convergence.png"]
-    fig.savefig(paths[0], dpi=110)
-    plt.close(fig)
-    fig, ax = plt.subplots(figsize=(6.5, 3.6), constrained_layout=True)
-    for rate in (RATES[0], PAPER_RATE):
-        for jump in (False, True):
-            cdir = out / case_name(0.93, 0.0, rate, jump)
-            if read_done(cdir) is None:
-                continue
-            srs = read_series(cdir / "shear.csv")
-            ax.plot(srs["gamma"], wall_mean(srs)[0], lw=0.8,
-                    label=f"rate {rate:g}/s, " + ("velocity jump" if jump else "smooth ramp"))
-    for k in range(1, int(JUMP_STRAIN_CAP / PEIERLS) + 1):
-        ax.axvline(k * PEIERLS, color="0.85", lw=0.5, zorder=0)
-    ax.set_xlim(0, JUMP_STRAIN_CAP)
-    ax.set_xlabel("γ (grey: Peierls periods)")
-    ax.set_ylabel("σ_xy / E")
-    ax.set_title("α = 0.93, μ = 0: how the shear starts")
-    ax.legend(fontsize=7)
-    paths.append(dest / "start_mu0.png")
-    fig.savefig(paths[1], dpi=110)
-    plt.close(fig)
-    return paths
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m analysis rate-study", description=__doc__.split("\n\n")[0])
-    sub = ap.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="run the study (resumable)")
-    r.add_argument("--np", type=int, default=2)
-    r.add_argument("--partitions", type=int, default=2)
-    r.add_argument("--no-jump", action="store_true", help="leave out the velocity-jump starts")
-    t = sub.add_parser("table", help="print (and optionally write) the rate table")
-    t.add_argument("--csv")
-    f = sub.add_parser("figures", help="rate_convergence.png and start_mu0.png")
-    f.add_argument("--dir", default="docs/images/reproduction")
-    st = sub.add_parser("stepping", help="rate stepping against the plain slow rate (--run to run its cases)")
-    st.add_argument("--fast", type=float, required=True)
-    st.add_argument("--slow", type=float, required=True)
-    st.add_argument("--kappa", type=float, default=0.7, help="approach strain / the fast case's first-drop strain")
-    st.add_argument("--settle", type=float, default=0.0, help="approach_settle [s]: the search starts this long after the turn")
-    st.add_argument("--run", action="store_true")
-    st.add_argument("--np", type=int, default=2)
-    st.add_argument("--partitions", type=int, default=2)
-    st.add_argument("--csv")
-    for p in (r, t, f, st):
-        p.add_argument("--out", default="runs/small_mu")
-        p.add_argument("--alphas", type=float, nargs="+", default=ALPHAS)
-        p.add_argument("--mus", type=float, nargs="+", default=MUS)
-        p.add_argument("--rates", type=float, nargs="+", default=RATES, help="shear rates [1/s]; the fastest relaxes")
-    args = ap.parse_args(argv)
-    grid = dict(alphas=args.alphas, mus=args.mus, rates=args.rates)
-    if args.cmd == "stepping":
-        step = dict(alphas=args.alphas, mus=args.mus, fast=args.fast, slow=args.slow, kappa=args.kappa, settle=args.settle)
-        if args.run:
-            res = run_cases(stepping_cases(args.out, **step), nprocs=args.np, partitions=args.partitions,
-                            summarize=ensure_summary)
-            if res["failed"]:
-                print(f"rate_study: failed cases: {res['failed']}", file=sys.stderr)
-                return 1
-        rows = stepping_table(args.out, **step)
-        if args.csv and rows:
-            with open(args.csv, "w", newline="") as fh:
-                w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-                w.writeheader()
-                w.writerows(rows)
-        for row in rows:
-            print(",".join(f"{v:.6g}" if isinstance(v, float) else str(v) for v in row.values()))
-        return 0
-    if args.cmd == "figures":
-        for path in figures(args.out, args.dir, **grid):
-            print(path)
-        return 0
-    if args.cmd == "run":
-        first, rest = study_cases(args.out, **grid)
-        if args.no_jump:
-            rest = [c for c in rest if not c["name"].endswith("_jump")]
-        for batch in (first, rest):
-            res = run_cases(batch, nprocs=args.np, partitions=args.partitions,
-                            summarize=ensure_summary)
-            if res["failed"]:
-                print(f"rate_study: failed cases: {res['failed']}", file=sys.stderr)
-                return 1
-        return 0
-    for row in table(args.out, args.csv, **grid):
-        print(",".join("" if v is None else (f"{v:.6g}" if isinstance(v, float) else str(v)) for v in row.values()))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

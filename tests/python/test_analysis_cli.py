@@ -19,9 +19,9 @@ pytestmark = pytest.mark.lammps
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
-def cli(module, *args):
+def cli(command, *args):
     env = dict(os.environ, PYTHONPATH=str(ROOT), MPLBACKEND="Agg")
-    return subprocess.run([sys.executable, "-m", f"analysis.{module}", *map(str, args)], cwd=str(ROOT),
+    return subprocess.run([sys.executable, "-m", "analysis", command, *map(str, args)], cwd=str(ROOT),
                           capture_output=True, text=True, timeout=120, env=env)
 
 
@@ -53,7 +53,7 @@ def test_plots(case):
 
 
 def test_case_summary(case):
-    proc = cli("case_summary", case)
+    proc = cli("summary", case)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((case / "summary.json").read_text())
     assert not list(case.glob(".summary.json.*"))      # no temporary file left behind
@@ -77,18 +77,18 @@ def test_case_summary_refuses_incomplete_case(case, tmp_path):
     shutil.copytree(case, partial)
     (partial / "done.json").unlink()
     (partial / "summary.json").unlink(missing_ok=True)
-    proc = cli("case_summary", partial)
+    proc = cli("summary", partial)
     assert proc.returncode != 0
     assert "not complete" in proc.stderr and "done.json" in proc.stderr
     assert not (partial / "summary.json").exists()
 
 
 def test_yield_point_cli(case):
-    proc = cli("yield_point", case / "shear.csv")
+    proc = cli("yield", case / "shear.csv")
     assert proc.returncode == 0, proc.stderr
     rep = json.loads(proc.stdout)
     assert set(rep) >= {"file", "samples", "params", "yield", "reason"}
-    missing = cli("yield_point", case / "no_such.csv")
+    missing = cli("yield", case / "no_such.csv")
     assert missing.returncode != 0 and "no_such.csv" in missing.stderr
 
 
@@ -102,7 +102,7 @@ def test_summary_keys_are_on_the_output_files_page(case):
     """Every top-level key of the tiny case's summary.json, and every key of its 'results', has a row in the
     summary.json section of docs/output-files.md (top-level table, then the results table)."""
     from test_output_files_page import section_tables
-    proc = cli("case_summary", case)
+    proc = cli("summary", case)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((case / "summary.json").read_text())
     tables = section_tables()["summary.json"]

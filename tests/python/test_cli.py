@@ -29,7 +29,9 @@ def run(*args, cwd):
 
 
 def test_every_tool_is_a_command():
+    """Every module with a main() is a command, and every one of them is in analysis/cli/."""
     assert tool_modules() == set(COMMANDS.values())
+    assert all(m.startswith("analysis.cli.") for m in tool_modules())
 
 
 def test_help_lists_the_commands_from_anywhere(tmp_path):
@@ -46,7 +48,7 @@ def test_a_command_gives_what_its_module_gives(tmp_path):
     grid = ROOT / "docs" / "images" / "levers" / "stepped_grid65_2026-12-22_0336.csv"
     assert list(csv.DictReader(grid.open()))                      # the committed grid the command reads
     via_cli = run("grid-tables", str(grid), cwd=tmp_path)
-    direct = subprocess.run([sys.executable, "-m", "analysis.results.grid_tables", str(grid)], cwd=str(ROOT),
+    direct = subprocess.run([sys.executable, "-m", "analysis.cli.grid_tables", str(grid)], cwd=str(ROOT),
                             capture_output=True, text=True, timeout=120)
     assert via_cli.returncode == 0 and direct.returncode == 0, via_cli.stderr + direct.stderr
     assert via_cli.stdout == direct.stdout and "α = 0.91" in via_cli.stdout

@@ -105,13 +105,13 @@ def test_figS1(sweep, tmp_path):
 
 
 def test_figures_cli(sweep, tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "analysis.figures.paper", "all", str(sweep), "--out", str(tmp_path),
+    proc = subprocess.run([sys.executable, "-m", "analysis", "figures", "all", str(sweep), "--out", str(tmp_path),
                            "--dpi", "60"], cwd=ROOT, capture_output=True, text=True, timeout=1200)
     assert proc.returncode == 0, proc.stderr
     done = json.loads(proc.stdout)
     assert set(done) == {"fig1b", "fig2a", "figS1"}
     assert all((tmp_path / f"{k}.png").exists() for k in done)
-    bad = subprocess.run([sys.executable, "-m", "analysis.figures.paper", "fig1b", str(tmp_path)], cwd=ROOT,
+    bad = subprocess.run([sys.executable, "-m", "analysis", "figures", "fig1b", str(tmp_path)], cwd=ROOT,
                          capture_output=True, text=True, timeout=600)
     assert bad.returncode == 1 and "no case directories" in bad.stderr
 
@@ -146,7 +146,7 @@ def test_animation_from_strain(sweep, tmp_path):
 def test_animation_mp4_cli(sweep, tmp_path):
     case = sweep / "a0.97_mu0.3"
     out = tmp_path / "movie.mp4"
-    proc = subprocess.run([sys.executable, "-m", "analysis.figures.animate", str(case), "--out", str(out), "--frames", "4",
+    proc = subprocess.run([sys.executable, "-m", "analysis", "animate", str(case), "--out", str(out), "--frames", "4",
                            "--width", "480"], cwd=ROOT, capture_output=True, text=True, timeout=1200)
     assert proc.returncode == 0, proc.stderr
     info = json.loads(proc.stdout)

@@ -212,7 +212,7 @@ def test_relaxed_states_agree(relaxed_pair):
 def test_cli_writes_the_same_file(tmp_path):
     import subprocess
     out = tmp_path / "conf.data"
-    proc = subprocess.run([sys.executable, "-m", "analysis.reference.generator", "--Nx", "20", "--Ny", "10", "--alpha", "0.93",
+    proc = subprocess.run([sys.executable, "-m", "analysis", "generator", "--Nx", "20", "--Ny", "10", "--alpha", "0.93",
                            "-o", str(out)], cwd=str(ROOT), capture_output=True, text=True, timeout=60,
                           env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     assert proc.returncode == 0, proc.stderr

@@ -99,7 +99,7 @@ def test_glide_study_table_from_case_dirs(tmp_path):
     import os
     from analysis.io.files import source_digest
     from analysis.io.series import COLUMNS, OPTIONAL_COLUMNS
-    from analysis.studies.glide import main
+    from analysis.cli.glide_study import main
 
     def case(name, cls, sites, core=True):
         d = tmp_path / "sweep" / name

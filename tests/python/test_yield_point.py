@@ -209,7 +209,7 @@ def test_real_run_yield(real_case):
     assert yp.index < yp.drop_index < len(series)
 
     # the CLI prints the same point as JSON (this deck ran without a yield rule: the defaults)
-    proc = subprocess.run([sys.executable, "-m", "analysis.measures.yield_point", str(real_case / "shear.csv")],
+    proc = subprocess.run([sys.executable, "-m", "analysis", "yield", str(real_case / "shear.csv")],
                           cwd=str(ROOT), capture_output=True, text=True, timeout=60,
                           env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     assert proc.returncode == 0, proc.stderr
@@ -251,7 +251,8 @@ def test_every_way_of_asking_gives_the_case_rule(tmp_path):
     from analysis.results.case_summary import summarize
     from analysis.measures.glide import peierls_strain
     from analysis.io.series import COLUMNS, OPTIONAL_COLUMNS
-    from analysis.measures.yield_point import case_report, main
+    from analysis.cli.yield_point import main
+    from analysis.measures.yield_point import case_report
     nx, ny = 150, 60
     gp = peierls_strain(nx, ny)
     g = np.arange(2001) * gp / 25
@@ -276,7 +277,7 @@ def test_every_way_of_asking_gives_the_case_rule(tmp_path):
     summary = summarize(tmp_path)["results"]
     assert summary["yield"]["sxy"] == from_dir["yield"]["sxy"]
     assert summary["glide_peak"] == from_dir["glide_peak"]
-    proc = subprocess.run([sys.executable, "-m", "analysis.measures.yield_point", str(tmp_path)], cwd=str(tmp_path),
+    proc = subprocess.run([sys.executable, "-m", "analysis", "yield", str(tmp_path)], cwd=str(tmp_path),
                           capture_output=True, text=True, timeout=60, env={"PATH": "/usr/bin:/bin",
                                                                           "PYTHONPATH": str(ROOT)})
     assert proc.returncode == 0, proc.stderr
