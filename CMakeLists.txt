@@ -88,7 +88,8 @@ add_library(dislocationplugin MODULE
   lammps_plugin/pair_granular_hmt.cpp)
 target_include_directories(dislocationplugin PRIVATE "${LAMMPS_SOURCE_DIR}/src")
 target_compile_definitions(dislocationplugin PRIVATE LAMMPS_${_sizes}
-                           DISLOCATION_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER})
+                           DISLOCATION_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER}
+                           DISLOCATION_PLUGIN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dislocationplugin PRIVATE MPI::MPI_CXX)
 target_compile_options(dislocationplugin PRIVATE -Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -1,13 +1,18 @@
-// Registers the plugin's styles with LAMMPS ("plugin load dislocationplugin.so"), and makes the output of this
-// LAMMPS instance line-buffered so that its error messages are not lost (see make_output_line_buffered).
+// Registers the plugin's styles with LAMMPS ("plugin load dislocationplugin.so"), makes the output of this
+// LAMMPS instance line-buffered so that its error messages are not lost (see make_output_line_buffered), and
+// defines two string variables a deck can record (inputs/include/params.lmp writes them to params.json):
+// dislocation_plugin_version (the project's VERSION) and lammps_version (the running LAMMPS, e.g. "4 Jul 2026").
 
 #include "lammps.h"
+#include "input.h"
 #include "lammpsplugin.h"
 #include "universe.h"
+#include "variable.h"
 #include "version.h"
 
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "compute_coord_mean.h"
 #include "compute_dislocation_core.h"
@@ -73,12 +78,21 @@ void make_output_line_buffered(LAMMPS *lmp)
     line_buffered(lmp->universe->ulogfile);
   }
 }
+// LAMMPS has no formula for its own version, and a deck none for a plugin's: both as string variables (a
+// string variable may be redefined, so loading the plugin again, or a user's own definition first, is no error)
+void define_version_variables(LAMMPS *lmp)
+{
+  Variable *variable = lmp->input->variable;
+  variable->set(std::string("dislocation_plugin_version string ") + DISLOCATION_PLUGIN_VERSION);
+  variable->set(std::string("lammps_version string \"") + lmp->version + "\"");
+}
 }    // namespace
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto reg = (lammpsplugin_regfunc) regfunc;
   make_output_line_buffered(static_cast<LAMMPS *>(lmp));
+  define_version_variables(static_cast<LAMMPS *>(lmp));
   add(reg, lmp, handle, "fix", "dislocation/lattice", "dislocated hexagonal bicrystal between wall rows",
       (void *) &fix_creator<FixDislocationLattice>);
   add(reg, lmp, handle, "fix", "move/ramp", "rigid x motion with a smooth start ramp and turn (fix move variable's)",

@@ -23,7 +23,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from ..io.dump import frame_steps, iter_dump_steps, last_frame
-from ..io.lammps_log import deck_parameters
+from ..io.params import case_parameters
 from ..io.series import gamma_at_step, read_series, wall_mean
 from ..measures.core import find_core
 from ..measures.defects import find_defects
@@ -40,8 +40,8 @@ class FigureError(RuntimeError):
 # ---- cases ---------------------------------------------------------------------------------------------
 
 def case_params(case_dir):
-    """(alpha, mu) of a case directory from case.json (sweeps), its name (a<alpha>_mu<mu>) or its
-    log.lammps; None if none gives them, or for a control crystal (_nodisl)."""
+    """(alpha, mu) of a case directory from case.json (sweeps), its name (a<alpha>_mu<mu>) or its parameters
+    (analysis.io.params.case_parameters); None if none gives them, or for a control crystal (_nodisl)."""
     case_dir = Path(case_dir)
     cj = case_dir / "case.json"
     if cj.exists():
@@ -58,27 +58,10 @@ def case_params(case_dir):
             return float(m["alpha"]), float(m["mu"])
         except ValueError:
             return None
-    return _params_from_log(case_dir / "log.lammps")
-
-
-_HMT_COEFF_RE = re.compile(r"^pair_coeff\s+\*\s+\*\s+\S+\s+\S+\s+\S+\s+(\S+)\s*$")
-
-
-def _params_from_log(log):
-    """(alpha, mu) from a case's log.lammps (analysis.io.lammps_log.deck_parameters; mu of pair granular/hmt,
-    whose pair_coeff is 'E e nu mu', read here), None if absent or not a dislocated crystal."""
-    if not log.exists():
+    p = case_parameters(case_dir)
+    if p.get("dislocation", "yes") != "yes" or "alpha" not in p or "mu" not in p:
         return None
-    p = deck_parameters(log)
-    if p.get("dislocation", "yes") != "yes" or "alpha" not in p:
-        return None
-    mu = p.get("mu")
-    if mu is None:
-        for ln in log.read_text(errors="replace").splitlines():
-            m = _HMT_COEFF_RE.match(ln.strip())
-            if m and "$" not in ln:
-                mu = float(m[1])
-    return None if mu is None else (float(p["alpha"]), float(mu))
+    return float(p["alpha"]), float(p["mu"])
 
 
 def _is_case(path):

@@ -3,7 +3,8 @@ deck ran with.
 
     runs(text) -> [RunStats]        one per "Loop time of ..." block, in order
     loop_time(path) -> (s, procs)   summed loop time of every run in a log file (None without the file)
-    deck_parameters(path) -> dict   the case parameters echoed in a case's log.lammps
+    deck_parameters(path) -> dict   the case parameters echoed in a case's log.lammps   } only for cases from
+    deck_yield_rule(path) -> dict   its 'Yield rule:' line as find_yield parameters    } before params.json
 
 A run block (LAMMPS 29 Sep 2021, finish.cpp) starts with
 
@@ -89,9 +90,30 @@ def loop_time(path):
     return sum(r.loop_s for r in stats), (stats[-1].nprocs if stats else None)
 
 
+RULE_LINE = re.compile(r"^Yield rule: yield_drop (\S+) yield_floor (\S+) yield_after (\S+)\s*$", re.M)
+START_LINE = re.compile(r"^Yield search starts at strain (\S+) ", re.M)
+
+
+def deck_yield_rule(path):
+    """The yield rule a case's log.lammps records (its last 'Yield rule:' line, and 'Yield search starts at
+    strain' with rate stepping) as find_yield parameters; {} without one. The fallback for case directories
+    from before params.json (analysis.io.params.yield_rule)."""
+    text = Path(path).read_text(errors="replace")
+    found = RULE_LINE.findall(text)
+    if not found:
+        return {}
+    drop, floor, after = (float(v) for v in found[-1])
+    rule = {"drop_frac": drop, "abs_threshold": floor, "after": after}
+    starts = START_LINE.findall(text)
+    if starts:
+        rule["start"] = float(starts[-1])
+    return rule
+
+
 def deck_parameters(path):
     """Parameters of the last run recorded in a case's log.lammps (the deck appends on a rerun): read from
-    the echoed, fully substituted command lines (those without '$'). Returns a dict (missing keys absent)."""
+    the echoed, fully substituted command lines (those without '$'). Returns a dict (missing keys absent).
+    The fallback for case directories from before params.json (analysis.io.params.case_parameters)."""
     lines = Path(path).read_text(errors="replace").splitlines()
     full = [ln.strip() for ln in lines if "$" not in ln]
     starts = [i for i, ln in enumerate(full) if re.match(r"^fix\s+\S+\s+all\s+dislocation/lattice\s", ln)]
@@ -132,6 +154,10 @@ def deck_parameters(path):
             p["strain"] = float(m[1])
         elif m := re.match(r"^variable\s+snap_every\s+equal\s+ceil\((\S+?)/\(", ln):
             p["snap_strain"] = float(m[1])
+        elif (m := re.match(r"^Shear ramp: (\S+) s", ln)) and "shear_ramp" not in p:
+            p["shear_ramp"] = float(m[1])
+        elif (m := re.match(r"^Rate rule: (\S+) 1/s", ln)) and "rate_rule" not in p:
+            p["rate_rule"] = float(m[1])   # inputs/in.fast.lmp's, printed after the case
         elif m := re.match(r"^run\s+(\d+)(\s+upto)?", ln):
             run_cmds.append((int(m[1]), bool(m[2])))
     # the deck's relaxation is 'run N'; its shear was 'run N' (older decks) and is 'run END upto' now

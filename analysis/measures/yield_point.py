@@ -19,9 +19,9 @@ holding for `min_drop_samples` consecutive samples. With `start` (rate stepping,
 only the samples at gamma >= start count, s_0 and the running maximum included. The yield point is p_j, the
 running maximum before that drop: gamma* = gamma[p], sigma*_xy/E = s[p], sigma*_yy/E = mean wall sigma_yy/E at p.
 
-A deck records its rule in log.lammps ('Yield rule: yield_drop D yield_floor F yield_after A', A in strain,
-and with rate stepping 'Yield search starts at strain S');
-yield_rule_of_case reads it back, so a case is analysed with the rule it ran with. The defaults below serve
+A deck records its rule in the case's params.json (yield_drop, yield_floor, yield_after as a strain, and with
+rate stepping the strain the search starts at); yield_rule_of_case reads it back (analysis.io.params), so a
+case is analysed with the rule it ran with. The defaults below serve
 series without a deck rule: a 5 % drop above a floor of 10 times the noise of the early series, estimated
 as the robust scale of second differences, 1.4826*MAD(diff2)/sqrt(6) (a straight or gently curved rise has
 second differences ~0, white noise of std sigma has std sqrt(6)*sigma; the largest drawdown of N white-noise
@@ -32,22 +32,19 @@ threshold: near 1, an earlier slip only just stayed under it, and the yield poin
 No drop found -> None ("no yield"); fewer than min_points (default 8) usable samples -> None as well.
 CLI:  /usr/bin/python3 -m analysis yield runs/case [--drop-frac 0.05 ...]  (prints JSON: the first drop and
 the glide peak by the case's own rule, as its summary.json has them; a CSV outside a case directory, with no
-'Yield rule:' line in a log.lammps beside it, gets the defaults below)
+params.json beside it, gets the defaults below)
 """
 import math
-import re
 from pathlib import Path
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..io.lammps_log import deck_parameters
+from ..io.params import case_parameters, yield_rule
 from .glide import WINDOW_PERIODS, peierls_strain
 
 DEFAULTS = dict(drop_frac=0.05, noise_k=10.0, abs_threshold=None, noise_window=0.2, noise_min_points=8,
                 min_points=8, min_drop_samples=1, after=0.0, start=None)
-RULE_LINE = re.compile(r"^Yield rule: yield_drop (\S+) yield_floor (\S+) yield_after (\S+)\s*$", re.M)
-START_LINE = re.compile(r"^Yield search starts at strain (\S+) ", re.M)
 
 
 @dataclass
@@ -204,20 +201,10 @@ def glide_peak(gamma, sxy, syy, Nx, Ny, start=None, after=0.0):
 
 
 def yield_rule_of_case(case_dir):
-    """The deck's own stop rule of a case (its 'Yield rule:' line in log.lammps, the last one) as find_yield
-    parameters: {'drop_frac', 'abs_threshold', 'after'} (and 'start' for a rate-stepped shear); {} for a case
-    sheared without shear_stop yield."""
-    path = Path(case_dir) / "log.lammps"
-    text = path.read_text(errors="replace") if path.exists() else ""
-    found = RULE_LINE.findall(text)
-    if not found:
-        return {}
-    drop, floor, after = (float(v) for v in found[-1])
-    rule = {"drop_frac": drop, "abs_threshold": floor, "after": after}
-    starts = START_LINE.findall(text)
-    if starts:
-        rule["start"] = float(starts[-1])
-    return rule
+    """The deck's own stop rule of a case as find_yield parameters: {'drop_frac', 'abs_threshold', 'after'}
+    (and 'start' for a rate-stepped shear), from its params.json (analysis.io.params.yield_rule); {} for a case
+    that records none."""
+    return yield_rule(case_dir)
 
 
 def yield_from_series(series, **params):
@@ -255,8 +242,8 @@ def yield_report(csv_path, Nx=None, Ny=None, **params):
 
 def case_report(path, **overrides):
     """yield_report of a case (its directory, or a shear.csv, whose directory is taken as its case) with the
-    case's own rule (yield_rule_of_case; DEFAULTS without a 'Yield rule:' line in that directory's log.lammps),
-    the given non-None overrides on top, and its Nx, Ny from log.lammps: the same first drop and glide peak as
+    case's own rule (yield_rule_of_case; DEFAULTS where that directory records none), the given non-None
+    overrides on top, and its Nx, Ny (analysis.io.params.case_parameters): the same first drop and glide peak as
     the case's summary.json. A noise_k override drops the deck's absolute floor, which would replace it."""
     path = Path(path)
     case = path if path.is_dir() else path.parent
@@ -266,8 +253,7 @@ def case_report(path, **overrides):
     if overrides.get("noise_k") is not None and overrides.get("abs_threshold") is None:
         rule.pop("abs_threshold", None)
     rule.update({k: v for k, v in overrides.items() if v is not None})
-    log = case / "log.lammps"
-    p = deck_parameters(log) if log.exists() else {}
+    p = case_parameters(case)
     out = yield_report(csv_path, Nx=p.get("Nx"), Ny=p.get("Ny"), **rule)
     out["rule_source"] = "deck" if deck_rule else "defaults"
     return out

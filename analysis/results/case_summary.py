@@ -11,10 +11,10 @@ summary.json:
   analysis_digest  analysis.io.files.source_digest() of the code that wrote it (a sweep recomputes a
               summary whose digest differs from the current code's)
   done        done.json as written by the deck (status, relax_steps, shear_steps, final_strain, inertial_number)
-  parameters  values read back from log.lammps (analysis.io.lammps_log.deck_parameters), each only when
-              its fully substituted command line is found (Nx Ny alpha d rho dislocation E e nu mu damping dt skin out_every relax_steps
-              shear_steps rate strain snap_strain H natoms); missing ones are left out, and
-              'parameters_missing' lists them
+  parameters  the case's parameters (analysis.io.params.case_parameters: its params.json, or for a case from
+              before params.json the echoed commands of its log.lammps): Nx Ny alpha d rho dislocation E e
+              nu mu damping dt skin out_every relax_steps shear_steps rate strain snap_strain H natoms;
+              missing ones are left out, and 'parameters_missing' lists them
   yield_rule  the yield-rule parameters used (analysis.measures.yield_point)
   results     yield: the first drop (gamma, sigma_xy/E, sigma_yy/E, index, step, or null with the reason),
               glide_peak (analysis.measures.yield_point.glide_peak: index, gamma, sxy, syy, or null where not resolved),
@@ -27,7 +27,7 @@ from pathlib import Path
 
 from ..io.dump import last_frame
 from ..io.files import json_safe, source_digest
-from ..io.lammps_log import deck_parameters
+from ..io.params import case_parameters
 from ..io.series import gamma_at_step, read_series, wall_mean
 from ..measures.core import find_core
 from ..measures.yield_point import yield_report, yield_rule_of_case
@@ -97,14 +97,14 @@ def summarize(case_dir, **yield_params):
                              f"{lost}, 'Unused restart file peratom fix info' in log.lammps): the shear after the "
                              "resume is not this case's; rerun it from scratch, or run it with -var pair "
                              "granular/hmt, which reads the file's history under any fix ID")
-    params = deck_parameters(case / "log.lammps") if (case / "log.lammps").exists() else {}
+    params = case_parameters(case)
     # done.json (written by the deck itself) is the authority on the step counts
     for key in ("relax_steps", "shear_steps"):
         if isinstance(done.get(key), (int, float)):
             params[key] = int(done[key])
     relax = read_series(case / "relax.csv") if (case / "relax.csv").exists() else None
     shear = read_series(case / "shear.csv")
-    # the deck's own yield rule (its 'Yield rule:' log line), unless parameters are given explicitly
+    # the deck's own yield rule (params.json), unless parameters are given explicitly
     rule = dict(yield_rule_of_case(case))
     rule.update({k: v for k, v in yield_params.items() if v is not None})
     yrep = yield_report(case / "shear.csv", Nx=params.get("Nx"), Ny=params.get("Ny"), **rule)

@@ -9,9 +9,9 @@ fast rate up to kappa*gamma_f and at the slow rate from there to its own first d
 The slow first drop and the fast class come together in one results.csv row (results.case_row).
 """
 import json
-import re
 from pathlib import Path
 
+from ..io.params import case_parameters
 from ..io.series import gamma_at_step, read_series, wall_mean
 from ..measures.elastic_departure import departure_fraction
 from ..run.cases import PASS2_DIR, is_finished, restart_readable, restart_step
@@ -26,8 +26,6 @@ class SecondPassError(RuntimeError):
     """A finished pass 1 that a pass 2 cannot start from (the message says why and what to do)."""
 
 
-SHEAR_RAMP_RE = re.compile(r"^Shear ramp: (\S+) s", re.M)
-RATE_RULE_RE = re.compile(r"^Rate rule: (\S+) 1/s", re.M)
 
 
 def stepped_pass(fast_rate, gamma_fast, slow, kappa, restart_file, resume="relaxed", settle=0.0, post_yield="5e-4"):
@@ -46,22 +44,16 @@ def turn_start_strain(approach_strain, approach_rate, rate, shear_ramp):
     return approach_strain - 0.5 * (approach_rate + rate) * shear_ramp
 
 
-def _first_log_value(case_dir, pattern):
-    """The first group of pattern's first match in a case's log.lammps (its own run's line comes first), or None."""
-    log = Path(case_dir) / "log.lammps"
-    m = pattern.search(log.read_text(errors="replace")) if log.exists() else None
-    return m[1] if m else None
-
-
 def shear_ramp_of_case(case_dir):
-    """The shear_ramp [s] a case ran with (its 'Shear ramp:' log line), or None."""
-    ramp = _first_log_value(case_dir, SHEAR_RAMP_RE)
-    return float(ramp) if ramp is not None else None
+    """The shear_ramp [s] a case ran with (analysis.io.params.case_parameters), or None."""
+    return case_parameters(case_dir).get("shear_ramp")
 
 
 def rate_rule_of_case(case_dir):
-    """The rate [1/s] the fast deck's rule gives a case (its 'Rate rule:' log line, as text), or None."""
-    return _first_log_value(case_dir, RATE_RULE_RE)
+    """The rate [1/s] the fast deck's rule gives a case, as text (6 digits, as inputs/in.fast.lmp rounds it), or
+    None for a case of another deck."""
+    rule = case_parameters(case_dir).get("rate_rule")
+    return None if rule is None else f"{rule:.6g}"
 
 
 def kappa_of_case(series, per_class, gamma_fast):
@@ -117,14 +109,14 @@ def second_pass_case(case):
         if slow == DECK_RATE:
             slow = rate_rule_of_case(cdir)
             if slow is None:
-                raise SecondPassError(f"{cdir}: no 'Rate rule:' line in log.lammps (a pass 2 at the deck's rate needs "
+                raise SecondPassError(f"{cdir}: no rate rule in params.json or log.lammps (a pass 2 at the deck's rate needs "
                                       "a pass 1 run by inputs/in.fast.lmp since 2026-12-21): delete that case "
                                       "directory to run it again, or give its pass 2 a number, --second-pass "
                                       f"{summary['sweep']['class']}=RATE:KAPPA")
         fast, slow = float(v["rate"]), float(slow)
         ramp = shear_ramp_of_case(cdir)
         if ramp is None:
-            raise SecondPassError(f"{cdir}: no 'Shear ramp:' line in log.lammps (a second pass needs the ramped shear)")
+            raise SecondPassError(f"{cdir}: no shear_ramp in params.json or log.lammps (a second pass needs the ramped shear)")
         series = read_series(cdir / "shear.csv")
         kappa = kappa_of_case(series, per_class, y["gamma"])
         stepped = stepped_pass(fast, y["gamma"], slow, kappa, cdir / "relaxed.restart", settle=spec["settle"],

@@ -1,5 +1,6 @@
 """docs/output-files.md names every output column and key, and only those the code has: the time-series
-columns (analysis.io.series, the decks' series_header), the results.csv columns in CSV_COLUMNS order
+columns (analysis.io.series, the decks' series_header), the params.json keys (inputs/include/params.lmp), the
+results.csv columns in CSV_COLUMNS order
 (analysis.results.sweep), the done.json keys the decks write, and the summary.json keys of
 analysis.results.case_summary.summarize. Pure: reads the page and the sources, runs nothing.
 
@@ -16,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[2]
 PAGE = ROOT / "docs" / "output-files.md"
 INPUTS = ROOT / "inputs"
 
-SECTIONS = ("A case directory", "The time series: relax.csv, shear.csv", "done.json", "summary.json",
+SECTIONS = ("A case directory", "The time series: relax.csv, shear.csv", "params.json", "done.json", "summary.json",
             "A sweep directory", "results.csv")
 CELL_SPLIT = re.compile(r"(?<!\\)\|")     # a cell may hold an escaped \|
 SEPARATOR = re.compile(r"^\|(\s*:?-+:?\s*\|)+\s*$")
@@ -128,6 +129,26 @@ def test_done_json_keys():
     page = section_names("done.json")
     code = deck_done_keys()
     assert sorted(page) == sorted(code), _difference_message("done.json keys", page, code)
+
+
+def params_json_keys():
+    """The top-level keys of the JSON object inputs/include/params.lmp prints (those at two spaces' indent)."""
+    text = (INPUTS / "include" / "params.lmp").read_text()
+    body = text[text.index('print """{'):]
+    return re.findall(r'^  "(\w+)":', body, re.M)
+
+
+def test_params_json_keys():
+    """The params.json section's rows are the object's top-level keys, in order, and the rows of its derived
+    and pair blocks name each of their keys."""
+    page = section_names("params.json")
+    code = params_json_keys()
+    assert page == code, _difference_message("params.json keys", page, code)
+    text, doc = (INPUTS / "include" / "params.lmp").read_text(), PAGE.read_text(encoding="utf-8")
+    for block in ("derived", "pair"):
+        names = re.findall(r'"(\w+)":', text[text.index(f'"{block}": {{'):].split("}")[0])[1:]
+        row = doc.split(f"| `{block}` |")[1].split("\n")[0]
+        assert names and [n for n in names if f"`{n}`" not in row] == [], block
 
 
 def summary_keys():

@@ -206,11 +206,13 @@ def test_pass2_takes_the_rate_and_kappa_of_its_class(two_pass, tmp_path):
         else:       # no fast approach: the slow rate throughout
             assert float(v["approach_strain"]) == 0 and v["approach_rate"] == v["rate"]
     assert second_pass_case(dict(case, dir=str(copy), second_pass=dict(spec, classes={"breakage": spec["classes"]["glide"]}))) is None
-    # the deck's own rate needs the fast deck's 'Rate rule:' line, which the main deck (tiny-stepped) has not
-    with pytest.raises(RuntimeError, match="no 'Rate rule:' line"):
+    # the deck's own rate needs the fast deck's rate rule (params.json), which the main deck (tiny-stepped) has not
+    with pytest.raises(RuntimeError, match="no rate rule in params.json"):
         second_pass_case(dict(case, dir=str(copy), second_pass=dict(spec, classes={"glide": dict(rate="deck", kappa=0.5)})))
-    log = copy / "log.lammps"
-    log.write_text(log.read_text() + "Rate rule: 0.0676519 1/s (v_core 0.52 m/s); the case runs at 0.5 1/s\n")
+    params = json.loads((copy / "params.json").read_text())
+    assert params["derived"]["rate_rule"] is None
+    params["derived"]["rate_rule"] = 0.0676519                # as inputs/in.fast.lmp would have written it
+    (copy / "params.json").write_text(json.dumps(params))
     assert rate_rule_of_case(copy) == "0.0676519"
     v = second_pass_case(dict(case, dir=str(copy), second_pass=dict(spec, classes={"glide": dict(rate="deck", kappa=0.5)})))["variables"]
     assert v["rate"] == "0.0676519"
