@@ -84,6 +84,7 @@ add_library(dislocationplugin MODULE
   lammps_plugin/fix_yield_drop.cpp
   lammps_plugin/compute_coord_mean.cpp
   lammps_plugin/compute_dislocation_core.cpp
+  lammps_plugin/dislocation_core_rule.cpp
   lammps_plugin/compute_stress_wall.cpp
   lammps_plugin/pair_granular_hmt.cpp)
 target_include_directories(dislocationplugin PRIVATE "${LAMMPS_SOURCE_DIR}/src")

@@ -2,39 +2,31 @@
    compute dislocation/core
 
    The core is where the two crystals are out of registry: particles of the
-   two rows next to the interface lose contacts there. The rule (the same as
-   analysis/core.py, which is its reference):
+   two rows next to the interface lose contacts there. The rule (defect
+   particles near the interface line, clustered along the periodic x) is in
+   dislocation_core_rule.h, free of LAMMPS so that it is tested on its own
+   against analysis/core.py; this file feeds it and keeps state:
 
-   1. defect particles: atoms of the group whose contact number (a per-atom
-      vector of another compute, normally coord/mean), rounded, differs from
-      `ideal` (6), and whose |y - y_int| <= band; y_int is the midpoint of the
-      mean y of the bottom and of the top wall group;
-   2. their x, wrapped into [0, L), lie on a circle of circumference L; they
-      are split into clusters wherever two neighbours along the circle are
-      more than `gap` apart;
-   3. the cluster with most particles (ties: the shorter one, then the first
-      after the largest cut's circular order) is the core: its position is its
-      mean x measured along the arc, its width the arc length from its first to
-      its last particle. Defects without any gap ring the box: the circular
-      mean of all of them, width L.
+   - gathering: the wall rows' y sums are reduced over all ranks; each rank
+     selects its defect particles, and their positions (a few tens) are
+     gathered on every rank and sorted, so every rank computes the same
+     result whatever the domain decomposition;
+   - unwrapping: each evaluation adds the minimum-image change of the wrapped
+     position since the previous evaluation that found a core, so it is
+     continuous as long as the core moves less than L/2 between evaluations.
+     That state lives in an internal global fix STORE (STORE/GLOBAL since
+     2022), so it survives a restart file (when this compute is defined again
+     with the same ID after read_restart).
+     With no defect in the band, x and width are NaN and the counts 0; the
+     next core found continues the unwrapping from the last one.
 
    Defaults: a = L / (atoms in the bottom wall group), band = sqrt(3)/2 a (one
-   row pitch: the interface rows sit at y_int -/+ h/2), gap = 3 a.
-
-   The position is unwrapped: each evaluation adds the minimum-image change of
-   the wrapped position since the previous evaluation that found a core, so it
-   is continuous as long as the core moves less than L/2 between evaluations.
-   That state lives in an internal global fix STORE (STORE/GLOBAL since 2022),
-   so it survives a restart file (when this compute is defined again with the
-   same ID after read_restart).
-   With no defect in the band, x and width are NaN and the counts 0; the next
-   core found continues the unwrapping from the last one.
-
-   The defect positions (a few tens) are gathered on every rank, so every rank
-   computes the same result whatever the domain decomposition.
+   row pitch), gap = 3 a.
 ------------------------------------------------------------------------- */
 
 #include "compute_dislocation_core.h"
+
+#include "dislocation_core_rule.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -46,14 +38,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <limits>
 
 using namespace LAMMPS_NS;
 
 namespace {
 constexpr int NVALUES = 5;
-constexpr double TWO_PI = 6.283185307179586476925286766559;
 
 // {have_previous, previous wrapped x, unwrapped x} in the store
 enum { HAVE_PREV = 0, PREV_X = 1, UNWRAPPED_X = 2, NSTORE = 3 };
@@ -136,8 +125,8 @@ void ComputeDislocationCore::init()
   if (group->count(itop) == 0)
     error->all(FLERR, "Compute dislocation/core: top wall group {} has no atoms", group->names[itop]);
   spacing = domain->xprd / (double) nbottom;
-  band = band_arg > 0.0 ? band_arg : 0.5 * std::sqrt(3.0) * spacing;
-  gap = gap_arg > 0.0 ? gap_arg : 3.0 * spacing;
+  band = band_arg > 0.0 ? band_arg : DislocationCoreRule::default_band(spacing);
+  gap = gap_arg > 0.0 ? gap_arg : DislocationCoreRule::default_gap(spacing);
 }
 
 void ComputeDislocationCore::compute_vector()
@@ -148,14 +137,28 @@ void ComputeDislocationCore::compute_vector()
     coord->compute_peratom();
     coord->invoked_flag |= Compute::INVOKED_PERATOM;
   }
-  const double *z = coord->vector_atom;
 
+  gather_defects(interface_y());
+  const DislocationCoreRule::Core core = DislocationCoreRule::find_core(all_x, domain->xprd, gap);
+  // no core (x NaN) leaves the unwrapping state as it was
+  vector[0] = core.ndefects > 0 ? unwrap(domain->boxlo[0] + core.x) : core.x;
+  vector[1] = core.width;
+  vector[2] = core.ndefects;
+  vector[3] = core.ncore;
+  vector[4] = core.nclusters;
+}
+
+/* ----------------------------------------------------------------------
+   interface line y_int over all ranks
+------------------------------------------------------------------------- */
+
+double ComputeDislocationCore::interface_y()
+{
   const double *const *x = atom->x;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   const int bottombit = group->bitmask[ibottom], topbit = group->bitmask[itop];
 
-  // interface line: midpoint of the two wall rows' mean y
   double wsum[4] = {0.0, 0.0, 0.0, 0.0}, wall[4];
   for (int i = 0; i < nlocal; i++) {
     if (mask[i] & bottombit) {
@@ -170,22 +173,20 @@ void ComputeDislocationCore::compute_vector()
   MPI_Allreduce(wsum, wall, 4, MPI_DOUBLE, MPI_SUM, world);
   if (wall[1] == 0.0 || wall[3] == 0.0)
     error->all(FLERR, "Compute dislocation/core: a wall group has no atoms");
-  const double y_int = 0.5 * (wall[0] / wall[1] + wall[2] / wall[3]);
+  return DislocationCoreRule::interface_y(wall);
+}
 
-  // defect particles in the band, x wrapped into [0, L)
-  const double xlo = domain->boxlo[0], length = domain->xprd;
+/* ----------------------------------------------------------------------
+   all_x = the wrapped x of every rank's defect particles, sorted, so that
+   every rank holds the same list in the same order
+------------------------------------------------------------------------- */
+
+void ComputeDislocationCore::gather_defects(double y_int)
+{
   local_x.clear();
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    if (std::lround(z[i]) == ideal) continue;
-    if (std::fabs(x[i][1] - y_int) > band) continue;
-    double u = std::fmod(x[i][0] - xlo, length);
-    if (u < 0.0) u += length;
-    if (u >= length) u -= length;
-    local_x.push_back(u);
-  }
+  DislocationCoreRule::select_defects(atom->nlocal, atom->x, atom->mask, groupbit, coord->vector_atom, y_int,
+                                      band, ideal, domain->boxlo[0], domain->xprd, local_x);
 
-  // every rank gets all of them (a few tens), in the same order
   int nme = (int) local_x.size();
   counts.resize(comm->nprocs);
   displs.resize(comm->nprocs);
@@ -199,82 +200,23 @@ void ComputeDislocationCore::compute_vector()
   MPI_Allgatherv(local_x.data(), nme, MPI_DOUBLE, all_x.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
   all_x.resize(n);
   std::sort(all_x.begin(), all_x.end());
+}
 
+/* ----------------------------------------------------------------------
+   unwrapped x for a core found at xwrapped, advancing the stored state
+------------------------------------------------------------------------- */
+
+double ComputeDislocationCore::unwrap(double xwrapped)
+{
   double *state = store->vstore;
-  if (n == 0) {
-    vector[0] = vector[1] = std::numeric_limits<double>::quiet_NaN();
-    vector[2] = vector[3] = vector[4] = 0.0;
-    return;
-  }
-  const std::vector<double> &u = all_x;
-
-  // cuts: points followed (along the circle) by a gap larger than `gap`; the last gap wraps around
-  std::vector<int> cuts;
-  for (int k = 0; k < n; k++) {
-    const double next = (k + 1 < n) ? u[k + 1] : u[0] + length;
-    if (next - u[k] > gap) cuts.push_back(k);
-  }
-
-  double xc, width;
-  int ncore, nclusters;
-  if (cuts.empty()) {
-    // a ring around the whole box: no arc to measure along, the circular mean of all
-    double s = 0.0, c = 0.0;
-    for (int k = 0; k < n; k++) {
-      s += std::sin(TWO_PI * u[k] / length);
-      c += std::cos(TWO_PI * u[k] / length);
-    }
-    xc = std::fmod(std::atan2(s / n, c / n) / TWO_PI * length, length);
-    if (xc < 0.0) xc += length;
-    width = length;
-    ncore = n;
-    nclusters = 1;
-  } else {
-    nclusters = (int) cuts.size();
-    int best_start = -1, best_size = -1;
-    double best_width = 0.0;
-    for (int k = 0; k < nclusters; k++) {
-      const int start = (cuts[k > 0 ? k - 1 : nclusters - 1] + 1) % n;
-      const int end = cuts[k];
-      const int size = (end - start + n) % n + 1;
-      double w = std::fmod(u[end] - u[start], length);
-      if (w < 0.0) w += length;
-      if (size > best_size || (size == best_size && w < best_width)) {
-        best_start = start;
-        best_size = size;
-        best_width = w;
-      }
-    }
-    // mean along the arc, unwrapped from the cluster's first particle
-    const double x0 = u[best_start];
-    double sum = 0.0;
-    for (int m = 0; m < best_size; m++) {
-      const int k = (best_start + m) % n;
-      double d = std::fmod(u[k] - x0, length);
-      if (d < 0.0) d += length;
-      sum += x0 + d;
-    }
-    xc = std::fmod(sum / best_size, length);
-    if (xc < 0.0) xc += length;
-    width = best_width;
-    ncore = best_size;
-    nclusters = (int) cuts.size();
-  }
-  const double xwrapped = xlo + xc;
-
   if (state[HAVE_PREV] == 0.0) {
     state[UNWRAPPED_X] = xwrapped;
   } else {
     double dx = xwrapped - state[PREV_X];
-    dx -= length * std::round(dx / length);
+    dx -= domain->xprd * std::round(dx / domain->xprd);
     state[UNWRAPPED_X] += dx;
   }
   state[HAVE_PREV] = 1.0;
   state[PREV_X] = xwrapped;
-
-  vector[0] = state[UNWRAPPED_X];
-  vector[1] = width;
-  vector[2] = n;
-  vector[3] = ncore;
-  vector[4] = nclusters;
+  return state[UNWRAPPED_X];
 }

@@ -37,6 +37,10 @@ class ComputeDislocationCore : public Compute {
   Compat::FixStoreGlobal *store;    // {have_previous, previous wrapped x, unwrapped x}, kept in restarts
   std::vector<double> local_x, all_x;
   std::vector<int> counts, displs;
+
+  double interface_y();
+  void gather_defects(double);
+  double unwrap(double);
 };
 
 }    // namespace LAMMPS_NS
