@@ -15,6 +15,17 @@ set(TEST_ENV
   "OMPI_MCA_rmaps_base_oversubscribe=1"
   "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
+# compute dislocation/core's rule on dump frames, without LAMMPS: python/test_core_rule.py compares it with
+# analysis/core.py
+add_executable(core_rule_check cpp/core_rule_check.cpp ${CMAKE_SOURCE_DIR}/lammps_plugin/dislocation_core_rule.cpp)
+target_include_directories(core_rule_check PRIVATE ${CMAKE_SOURCE_DIR}/lammps_plugin)
+target_compile_options(core_rule_check PRIVATE -Wall -Wextra)
+if(ENABLE_SANITIZERS)
+  target_compile_options(core_rule_check PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(core_rule_check PRIVATE -fsanitize=address,undefined)
+endif()
+list(APPEND TEST_ENV "CORE_RULE_CHECK=$<TARGET_FILE:core_rule_check>")
+
 foreach(script lmp_features plugin_load sanitizers)
   add_test(NAME ${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_${script}.sh)
   set_tests_properties(${script} PROPERTIES ENVIRONMENT "${TEST_ENV}" TIMEOUT 1200)
