@@ -1,5 +1,5 @@
 """The rule of compute dislocation/core on its own (lammps_plugin/dislocation_core_rule.h, run on dump frames by
-tests/cpp/core_rule_check, no LAMMPS) against analysis.core.find_core on the same frames.
+core_rule_check of tests/cpp, no LAMMPS) against analysis.core.find_core on the same frames.
 
 Frames: the two committed relaxed paper-size crystals (tests/data, 9030 atoms, one core each) and frames derived
 from them and written here at %.17g: rigidly shifted along x so that the core sits on or across the periodic
@@ -76,17 +76,16 @@ def frames(tmp_path_factory):
         xlo, xhi = f["box"][0]
         length = xhi - xlo
         core = find_core(f)
-        # shifts putting the core's centre, first and last particle on the boundary, and plain ones, some
-        # leaving x outside the box (wrapped by both sides)
+        # shifts putting the core's centre, or about its first or its last particle, on the boundary (wrapped
+        # here), and plain ones leaving x outside the box (wrapped by both sides)
         to_boundary = [xhi - core.x, xhi - core.x + 0.5 * core.width, xhi - core.x - 0.5 * core.width]
         shifts = to_boundary + [0.25 * length, -0.5 * length, 1.5 * length, -to_boundary[0]]
         derived_frames = [derived(f, k + 1, x=c["x"] + s if k >= 3 else xlo + np.mod(c["x"] + s - xlo, length))
                           for k, s in enumerate(shifts)]
         # extra defects along the interface, 5 to 60 of them
         rng = np.random.default_rng(27)
-        y_int = core.y
         h = math.sqrt(3.0) / 2.0 * core.spacing
-        near = np.nonzero((c["type"] == atom_types.BULK) & (np.abs(c["y"] - y_int) <= h))[0]
+        near = np.nonzero((c["type"] == atom_types.BULK) & (np.abs(c["y"] - core.y) <= h))[0]
         for k, extra in enumerate((5, 12, 25, 60)):
             coord = c["c_coord"].copy()
             coord[rng.choice(near, size=extra, replace=False)] = 4.0
