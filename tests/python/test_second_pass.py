@@ -276,9 +276,9 @@ def test_second_pass_option_changes_only_the_named_class():
 
 
 @pytest.mark.lammps
-def test_pass2_at_the_deck_rate_without_its_log_line_is_a_named_error(two_pass, tmp_path):
-    """A finished pass 1 without the fast deck's 'Rate rule:' line (the main deck's, or one run before the
-    line existed) and a pass 2 at the deck's rate: the sweep stops with a message naming the case and the
+def test_pass2_at_the_deck_rate_without_its_rate_rule_is_a_named_error(two_pass, tmp_path):
+    """A finished pass 1 without the fast deck's rate rule (the main deck's, or one run before the fast deck
+    recorded it) and a pass 2 at the deck's rate: the sweep stops with a message naming the case and the
     remedy, exit 1, no traceback, no pass 2 started."""
     out, _ = two_pass
     copy = tmp_path / "sweep"
@@ -286,6 +286,6 @@ def test_pass2_at_the_deck_rate_without_its_log_line_is_a_named_error(two_pass, 
         shutil.copytree(out / name, copy / name, ignore=shutil.ignore_patterns(PASS2_DIR))
     proc = sweep(copy, "--second-pass", "glide=deck:0.5")
     assert proc.returncode == 1, proc.stdout + proc.stderr
-    assert "sweep: ERROR: " in proc.stderr and "no 'Rate rule:' line" in proc.stderr
+    assert "sweep: ERROR: " in proc.stderr and "no rate rule in params.json or log.lammps" in proc.stderr
     assert "--second-pass glide=RATE:KAPPA" in proc.stderr and "Traceback" not in proc.stderr
     assert not list(copy.glob(f"*/{PASS2_DIR}"))
