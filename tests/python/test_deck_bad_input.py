@@ -172,3 +172,24 @@ def test_resume_without_restart_file_is_rejected(tmp_path, resume):
     out = proc.stdout + proc.stderr
     assert proc.returncode == 1 and "ERROR" in out and "missing.restart" in out, out[-1500:]
     assert "deck variable restart_file" in out and "must be an existing file with resume yes or relaxed" in out
+
+
+def test_a_bad_value_in_one_partition_ends_every_partition(tmp_path):
+    """Under -partition 2x1 a driver gives partition 0 a bad mu and partition 1 a good tiny case (world-style
+    variables): partition 0's error ends both partitions promptly with exit status 1 and the error in its log.
+    The `quit 1` the deck used to stop with ended only partition 0's ranks, and mpirun then waited for ever
+    (partition 1 finished its case and hung: 2026-12-22, LAMMPS 4 Jul 2026)."""
+    import subprocess
+    from analysis.io.files import ROOT
+    from analysis.run.lammps_run import lmp_binary, lmp_env, mpi_prefix, plugin_path
+    (tmp_path / "inputs").symlink_to(ROOT / "inputs")
+    out = [tmp_path / "p0", tmp_path / "p1"]
+    (tmp_path / "driver.lmp").write_text(f"variable mu world -1 0.1\nvariable outdir world {out[0]} {out[1]}\n"
+                                         "include inputs/in.dislocation.lmp\n")
+    cmd = [*mpi_prefix(2, always=True), lmp_binary(), "-partition", "2x1", "-in", "driver.lmp", "-var", "plugin",
+           plugin_path(), "-var", "Nx", "20", "-var", "Ny", "10", "-var", "relax_steps", "20000", "-var", "rate",
+           "0.1", "-var", "strain", "0.05"]
+    proc = subprocess.run(cmd, cwd=str(tmp_path), capture_output=True, text=True, timeout=300, env=lmp_env())
+    assert proc.returncode == 1, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert "deck variable mu = -1 must be >= 0" in (out[0] / "log.lammps").read_text()
+    assert not (out[1] / "done.json").exists()
