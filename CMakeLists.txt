@@ -75,6 +75,27 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(MPI_CXX_SKIP_MPICXX TRUE)
 find_package(MPI REQUIRED COMPONENTS CXX)
 
+# pair granular/hmt's contact kernel, without LAMMPS: its instantiations for each instruction set, linked into
+# the plugin. The only sources built with these flags: sqrt without
+# errno and no FP traps let the kernel vectorise; none of them changes a value (no reassociation, no FMA
+# contraction: results stay bitwise equal to stock)
+add_library(granular_hmt_kernel OBJECT lammps_plugin/pair_granular_hmt_kernel.cpp)
+set_target_properties(granular_hmt_kernel PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(granular_hmt_kernel PRIVATE -Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(granular_hmt_kernel PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
+endif()
+
+# stock pair granular's generation in this tree: the 2023 rewrite (GranularModel, src/GRANULAR/granular_model.h)
+# or before it. pair granular/hmt's lifecycle (PairGranularHMTBase) is the generation's directory, granular_2023/
+# or granular_2021/: the one version switch of that style.
+if(EXISTS "${LAMMPS_SOURCE_DIR}/src/GRANULAR/granular_model.h")
+  set(_granular_generation 2023)
+else()
+  set(_granular_generation 2021)
+endif()
+message(STATUS "pair granular/hmt: lifecycle lammps_plugin/granular_${_granular_generation}")
+
 add_library(dislocationplugin MODULE
   lammps_plugin/dislocation_plugin.cpp
   lammps_plugin/fix_dislocation_lattice.cpp
@@ -85,23 +106,23 @@ add_library(dislocationplugin MODULE
   lammps_plugin/compute_coord_mean.cpp
   lammps_plugin/compute_dislocation_core.cpp
   lammps_plugin/compute_stress_wall.cpp
-  lammps_plugin/pair_granular_hmt.cpp)
-target_include_directories(dislocationplugin PRIVATE "${LAMMPS_SOURCE_DIR}/src")
+  lammps_plugin/pair_granular_hmt.cpp
+  lammps_plugin/granular_${_granular_generation}/pair_granular_hmt_base.cpp)
+target_include_directories(dislocationplugin PRIVATE "${LAMMPS_SOURCE_DIR}/src" lammps_plugin
+                           lammps_plugin/granular_${_granular_generation})
 target_compile_definitions(dislocationplugin PRIVATE LAMMPS_${_sizes}
                            DISLOCATION_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER})
-target_link_libraries(dislocationplugin PRIVATE MPI::MPI_CXX)
+target_link_libraries(dislocationplugin PRIVATE granular_hmt_kernel MPI::MPI_CXX)
 target_compile_options(dislocationplugin PRIVATE -Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  # sqrt without errno and no FP traps let the pair granular/hmt contact kernel vectorise; none of
-  # these changes a value (no reassociation, no FMA contraction: results stay bitwise equal to stock)
-  set_source_files_properties(lammps_plugin/pair_granular_hmt.cpp PROPERTIES
-                              COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
   # fix move/ramp reproduces the decks' fix move variable formulas bitwise: no FMA contraction
   set_source_files_properties(lammps_plugin/fix_move_ramp.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 endif()
 set_target_properties(dislocationplugin PROPERTIES PREFIX "" SUFFIX ".so")
 if(ENABLE_SANITIZERS)
-  target_compile_options(dislocationplugin PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  foreach(_target dislocationplugin granular_hmt_kernel)
+    target_compile_options(${_target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  endforeach()
   target_link_options(dislocationplugin PRIVATE -fsanitize=address,undefined)
 endif()
 

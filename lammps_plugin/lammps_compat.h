@@ -3,7 +3,9 @@
    one place: 29 Sep 2021 (the last stable release with the old interfaces)
    and the releases after the 2022 interface changes (tested: 4 Feb 2025, 4 Jul 2026).
    DISLOCATION_LAMMPS_VERSION (YYYYMMDD) is set by CMakeLists.txt from the
-   LAMMPS tree's src/version.h.
+   LAMMPS tree's src/version.h. pair granular/hmt's lifecycle, which follows
+   stock pair granular's 2023 rewrite, is one file per generation instead
+   (lammps_plugin/granular_2021/, granular_2023/; CMakeLists.txt picks it).
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_DISLOCATION_LAMMPS_COMPAT_H
@@ -22,31 +24,6 @@
 #include "fix_store.h"
 #else
 #include "fix_store_global.h"
-#endif
-
-// pair granular/hmt follows stock pair granular's design: since its 2023 rewrite (GranularModel and
-// sub-models, src/GRANULAR/granular_model.h) the style derives from stock PairGranular, before it from
-// Pair. A feature test, not a date: the file decides.
-#if __has_include("GRANULAR/granular_model.h")
-#define DISLOCATION_STOCK_GRANULAR_MODEL 1
-#else
-#define DISLOCATION_STOCK_GRANULAR_MODEL 0
-#endif
-
-#if DISLOCATION_STOCK_GRANULAR_MODEL
-#include "GRANULAR/granular_model.h"
-#include <type_traits>
-namespace LAMMPS_NS {
-namespace Compat {
-// 1 where stock's tangential sub-models have the synchronized-Verlet rework (a GranularModel member
-// synchronized_verlet: 4 Jul 2026, not 4 Feb 2025); with it Mindlin's Coulomb limit scales F_t by
-// fscrit / |F_t|, before it by fscrit * (1 / |F_t|). A feature test, not a date.
-template <class G, class = void> struct has_synchronized_verlet : std::false_type {};
-template <class G>
-struct has_synchronized_verlet<G, std::void_t<decltype(std::declval<G &>().synchronized_verlet)>> :
-    std::true_type {};
-}    // namespace Compat
-}    // namespace LAMMPS_NS
 #endif
 
 namespace LAMMPS_NS {

@@ -23,8 +23,13 @@
    identically; they are not computed, which changes no bit of the result),
    no rolling/twisting/cohesion, no rigid bodies or frozen atoms. The
    arithmetic of every retained term is done in the order of the stock
-   version compiled against (StockArithmetic below), so forces, torques and
-   history equal stock's bit for bit on the same neighbor list.
+   version compiled against (pair_granular_hmt_kernel.h), so forces, torques
+   and history equal stock's bit for bit on the same neighbor list.
+
+   This file is the LAMMPS glue: arguments, checks, the gather of touching
+   pairs into batches and the scatter of the kernel's results. The kernel is
+   in pair_granular_hmt_kernel.h/.cpp, the generation-specific lifecycle in
+   PairGranularHMTBase (granular_2021/ or granular_2023/).
 ------------------------------------------------------------------------- */
 
 #include "pair_granular_hmt.h"
@@ -36,118 +41,22 @@
 #include "fix.h"
 #include "fix_neigh_history.h"
 #include "force.h"
-#include "math_special.h"
-#include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
-#include "neighbor.h"
 #include "update.h"
 
-#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
-#include <type_traits>
-#include <vector>
 
 using namespace LAMMPS_NS;
+using namespace GranularHMT;
 
 namespace {
 
-// threshold of the history frame update, relative to the Coulomb limit (stock's value)
-constexpr double FRAME_EPS = 1.0e-10;
-
-// Tsuji's damping coefficient alpha(e) (Tsuji et al. 1992 fit), summed as the stock version does
-double tsuji_alpha_2021(double e)
-{
-  using MathSpecial::cube;
-  using MathSpecial::powint;
-  using MathSpecial::square;
-  return 1.2728 - 4.2783 * e + 11.087 * square(e) - 22.348 * cube(e) + 27.467 * powint(e, 4) -
-      18.022 * powint(e, 5) + 4.8218 * powint(e, 6);
-}
-
-double tsuji_alpha_2023(double e)
-{
-  using MathSpecial::cube;
-  using MathSpecial::powint;
-  using MathSpecial::square;
-  double alpha = 1.2728 - 4.2783 * e + 11.087 * square(e);
-  alpha += -22.348 * cube(e) + 27.467 * powint(e, 4);
-  alpha += -18.022 * powint(e, 5) + 4.8218 * powint(e, 6);
-  return alpha;
-}
-
-// The terms whose operation order differs between the stock versions: LAMMPS 29Sep2021's pair granular
-// and the 2023 rewrite (GranularModel, gran_sub_mod_normal/damping/tangential). Same mathematics, other
-// roundings; each is that version's order.
-struct StockArithmetic2021 {
-  static double alpha(double e) { return tsuji_alpha_2021(e); }
-  // Hertz force kn a xi, as (kn xi) a
-  static inline double hertz(double kn, double a, double delta) { return kn * delta * a; }
-  // eta = alpha sqrt(m* kn a)
-  static inline double eta(double alpha, double meff, double kn, double a, double /*fne*/, double /*delta*/)
-  {
-    return alpha * sqrt(meff * (kn * a));
-  }
-  // Coulomb limit: s = -(mu F_n F_t/|F_t| + eta v_t)/k_t, F_t scaled onto the limit
-  static inline void slide(double fscrit, double fs, double kinv, double damp, double vtr1, double vtr2,
-                           double &fs1, double &fs2, double &h0, double &h1)
-  {
-    h0 = kinv * (fscrit * fs1 / fs + damp * vtr1);
-    h1 = kinv * (fscrit * fs2 / fs + damp * vtr2);
-    const double ratio = fscrit / fs;
-    fs1 *= ratio;
-    fs2 *= ratio;
-  }
-};
-
-struct StockArithmetic2023 {
-  static double alpha(double e) { return tsuji_alpha_2023(e); }
-  // Hertz force k a xi, as (k a) xi
-  static inline double hertz(double kn, double a, double delta) { return kn * a * delta; }
-  // eta = alpha sqrt(m* F_n / xi), zero for xi <= 0 (r rounded up to r_i + r_j)
-  static inline double eta(double alpha, double meff, double /*kn*/, double /*a*/, double fne, double delta)
-  {
-    const double q = meff * fne / ((delta > 0.0) ? delta : 1.0);
-    return alpha * sqrt((delta > 0.0) ? ((0.0 > q) ? 0.0 : q) : 0.0);
-  }
-  // Coulomb limit: F_t scaled onto the limit first, then s = -(F_t + eta v_t)/k_t
-  static inline void slide(double fscrit, double fs, double kinv, double damp, double vtr1, double vtr2,
-                           double &fs1, double &fs2, double &h0, double &h1)
-  {
-    const double ratio = fscrit / fs;
-    fs1 *= ratio;
-    fs2 *= ratio;
-    h0 = kinv * (fs1 + damp * vtr1);
-    h1 = kinv * (fs2 + damp * vtr2);
-  }
-};
-
-// the 2023 rewrite before its synchronized-Verlet rework (tested: 4 Feb 2025): the Coulomb limit's ratio
-// as fscrit * (1 / |F_t|)
-struct StockArithmetic2025 : StockArithmetic2023 {
-  static inline void slide(double fscrit, double fs, double kinv, double damp, double vtr1, double vtr2,
-                           double &fs1, double &fs2, double &h0, double &h1)
-  {
-    const double ratio = fscrit * (1.0 / fs);
-    fs1 *= ratio;
-    fs2 *= ratio;
-    h0 = kinv * (fs1 + damp * vtr1);
-    h1 = kinv * (fs2 + damp * vtr2);
-  }
-};
-
-// the order of the version compiled against (lammps_compat.h)
-#if DISLOCATION_STOCK_GRANULAR_MODEL
-using StockArithmetic =
-    std::conditional<Compat::has_synchronized_verlet<Granular_NS::GranularModel>::value, StockArithmetic2023,
-                     StockArithmetic2025>::type;
-#else
-using StockArithmetic = StockArithmetic2021;
-#endif
-
-// read access to the per-atom fix data a restart file left in Modify (protected there)
+// Read access to the per-atom fix data a restart file left in Modify (protected there, no public API in
+// any tested release): the only way to check the history's layout before a fix reads it, and to find
+// 4 Jul 2026's per-instance history ID. Names the members through a derived class, no cast.
 struct ModifyRestartInfo : public Modify {
   static char **Modify::*ids() { return &ModifyRestartInfo::id_restart_peratom; }
   static char **Modify::*styles() { return &ModifyRestartInfo::style_restart_peratom; }
@@ -155,23 +64,30 @@ struct ModifyRestartInfo : public Modify {
   static int *Modify::*used() { return &ModifyRestartInfo::used_restart_peratom; }
 };
 
-// the contact kernels (pair_style keyword kernel), each the same correctly rounded operations
-enum { KERNEL_GENERIC = 0, KERNEL_AVX2 = 1, KERNEL_AVX512 = 2 };
-const char *const KERNEL_NAMES[] = {"generic", "AVX2", "AVX-512"};
-
-// the kernel the "kernel" keyword asks for; auto: the widest this CPU has
-int choose_kernel(const std::string &want, Error *error);
-
-}    // namespace
-
-constexpr int PairGranularHMT::SIZE_HISTORY;
-
 /* ----------------------------------------------------------------------
    pair_style granular/hmt [kernel auto|avx512|avx2|generic]: the kernel to use
 ------------------------------------------------------------------------- */
 
-namespace {
-int parse_style_args(int narg, char **arg, Error *error)
+// the kernel the "kernel" keyword asks for; auto: the widest this CPU has
+Isa choose_kernel(const std::string &want, Error *error)
+{
+  if (want != "auto" && want != "avx512" && want != "avx2" && want != "generic")
+    error->all(FLERR, "Illegal pair_style granular/hmt kernel value '{}': must be auto, avx512, avx2 or generic",
+               want);
+  if (want == "generic") return Isa::generic;
+  if (want == "auto")
+    return isa_on_cpu(Isa::avx512) ? Isa::avx512 : isa_on_cpu(Isa::avx2) ? Isa::avx2 : Isa::generic;
+  const Isa isa = want == "avx512" ? Isa::avx512 : Isa::avx2;
+  if (!isa_built(isa))
+    error->all(FLERR, "Pair granular/hmt: kernel {}, but the plugin has no {} kernel", want, want);
+  if (isa == Isa::avx512 && !isa_on_cpu(isa))
+    error->all(FLERR, "Pair granular/hmt: kernel avx512, but this CPU has no AVX-512 (avx512f)");
+  if (isa == Isa::avx2 && !isa_on_cpu(isa))
+    error->all(FLERR, "Pair granular/hmt: kernel avx2, but this CPU has no AVX2");
+  return isa;
+}
+
+Isa parse_style_args(int narg, char **arg, Error *error)
 {
   std::string kernel = "auto";
   for (int iarg = 0; iarg < narg; iarg += 2) {
@@ -184,13 +100,11 @@ int parse_style_args(int narg, char **arg, Error *error)
   }
   return choose_kernel(kernel, error);
 }
-}    // namespace
 
 /* ----------------------------------------------------------------------
-   pair_coeff * * E e nu mu: checked here, stored per version
+   pair_coeff * * E e nu mu: checked here, stored by the lifecycle
 ------------------------------------------------------------------------- */
 
-namespace {
 struct Material {
   double E, e, nu, mu;
 };
@@ -223,45 +137,6 @@ Material parse_material(int narg, char **arg, LAMMPS *lmp)
   return m;
 }
 
-// stock's contact stiffnesses for one material (its expressions, so its values)
-double hertz_kn(double E, double nu)
-{
-  return 4.0 / 3.0 * (1.0 / ((1.0 - nu * nu) / E + (1.0 - nu * nu) / E));
-}
-}    // namespace
-
-/* ----------------------------------------------------------------------
-   checks common to both versions: what the specialisation does not model
-------------------------------------------------------------------------- */
-
-void PairGranularHMT::check_scene()
-{
-  if (domain->dimension != 2)
-    error->all(FLERR, "Pair granular/hmt is planar: it requires dimension 2 (use stock pair granular in 3d)");
-  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
-    error->all(FLERR, "Pair granular/hmt requires atom attributes radius, rmass, omega and torque "
-               "(atom_style sphere)");
-  if (comm->ghost_velocity == 0)
-    error->all(FLERR, "Pair granular/hmt requires ghost atoms store velocity: use comm_modify vel yes");
-  if (force->pair != this)
-    error->all(FLERR, "Pair granular/hmt cannot be used as a sub-style of pair hybrid");
-  if (!allocated) error->all(FLERR, "Pair granular/hmt: pair_coeff * * E e nu mu is not set");
-
-  for (int i = 0; i < modify->nfix; i++) {
-    const Fix *ifix = modify->fix[i];
-    if (ifix->rigid_flag)
-      error->all(FLERR, "Pair granular/hmt does not model rigid bodies (fix {}): use stock pair granular",
-                 ifix->style);
-    if (utils::strmatch(ifix->style, "^freeze") || utils::strmatch(ifix->style, "^pour") ||
-        utils::strmatch(ifix->style, "^deposit"))
-      error->all(FLERR, "Pair granular/hmt does not support fix {}: use stock pair granular", ifix->style);
-  }
-
-  if (comm->me == 0 && kernel_isa != kernel_logged)
-    utils::logmesg(lmp, "Pair granular/hmt: {} contact kernel\n", KERNEL_NAMES[kernel_isa]);
-  kernel_logged = kernel_isa;
-}
-
 /* ----------------------------------------------------------------------
    Before the history fix is created: the contact history a restart file
    holds for a fix NEIGH_HISTORY whose ID matches id_pattern (stock's ID).
@@ -270,7 +145,6 @@ void PairGranularHMT::check_scene()
    when read with 3 values per contact: refused.
 ------------------------------------------------------------------------- */
 
-namespace {
 std::string restart_history(LAMMPS *lmp, const char *id_pattern, int size_history)
 {
   Modify *modify = lmp->modify;
@@ -312,7 +186,66 @@ std::string restart_history(LAMMPS *lmp, const char *id_pattern, int size_histor
                     size_history);
   return id;
 }
+
 }    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
+    PairGranularHMTBase(lmp), kernel_isa(choose_kernel("auto", error)), kernel_logged(-1)
+{
+}
+
+void PairGranularHMT::settings(int narg, char **arg)
+{
+  kernel_isa = parse_style_args(narg, arg, error);
+  settings_lifecycle();
+}
+
+void PairGranularHMT::coeff(int narg, char **arg)
+{
+  const Material m = parse_material(narg, arg, lmp);
+  set_material(m.E, m.e, m.nu, m.mu);
+}
+
+void PairGranularHMT::init_style()
+{
+  check_scene();
+  // on the first init, before the history fix exists: the restart file's history, checked
+  init_lifecycle(fix_history ? std::string() : restart_history(lmp, history_id_pattern(), SIZE_HISTORY));
+}
+
+/* ----------------------------------------------------------------------
+   checks common to both generations: what the specialisation does not model
+------------------------------------------------------------------------- */
+
+void PairGranularHMT::check_scene()
+{
+  if (domain->dimension != 2)
+    error->all(FLERR, "Pair granular/hmt is planar: it requires dimension 2 (use stock pair granular in 3d)");
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Pair granular/hmt requires atom attributes radius, rmass, omega and torque "
+               "(atom_style sphere)");
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "Pair granular/hmt requires ghost atoms store velocity: use comm_modify vel yes");
+  if (force->pair != this)
+    error->all(FLERR, "Pair granular/hmt cannot be used as a sub-style of pair hybrid");
+  if (!allocated) error->all(FLERR, "Pair granular/hmt: pair_coeff * * E e nu mu is not set");
+
+  for (int i = 0; i < modify->nfix; i++) {
+    const Fix *ifix = modify->fix[i];
+    if (ifix->rigid_flag)
+      error->all(FLERR, "Pair granular/hmt does not model rigid bodies (fix {}): use stock pair granular",
+                 ifix->style);
+    if (utils::strmatch(ifix->style, "^freeze") || utils::strmatch(ifix->style, "^pour") ||
+        utils::strmatch(ifix->style, "^deposit"))
+      error->all(FLERR, "Pair granular/hmt does not support fix {}: use stock pair granular", ifix->style);
+  }
+
+  if (comm->me == 0 && static_cast<int>(kernel_isa) != kernel_logged)
+    utils::logmesg(lmp, "Pair granular/hmt: {} contact kernel\n", isa_name(kernel_isa));
+  kernel_logged = static_cast<int>(kernel_isa);
+}
 
 /* ----------------------------------------------------------------------
    the planar specialisation holds only if nothing moves out of the plane:
@@ -365,17 +298,13 @@ void PairGranularHMT::compute(int eflag, int vflag)
   // mu = 0: no tangential force and no torque (F_t is limited to mu |F_n| = 0), so the frictionless
   // variant computes the normal force only (docs/pair_granular_hmt.md)
   const bool friction_on = friction != 0.0;
-  const int key = (force->newton_pair ? 16 : 0) + (evflag ? 8 : 0) + (update_history ? 4 : 0) +
-      (identical ? 2 : 0) + (friction_on ? 1 : 0);
-  using Eval = void (PairGranularHMT::*)();
-  static const Eval table[32] = {
-#define HMT_EVAL_ROW(N, E, H) &PairGranularHMT::eval<N, E, H, 0, 0>, &PairGranularHMT::eval<N, E, H, 0, 1>, \
-                              &PairGranularHMT::eval<N, E, H, 1, 0>, &PairGranularHMT::eval<N, E, H, 1, 1>
-      HMT_EVAL_ROW(0, 0, 0), HMT_EVAL_ROW(0, 0, 1), HMT_EVAL_ROW(0, 1, 0), HMT_EVAL_ROW(0, 1, 1),
-      HMT_EVAL_ROW(1, 0, 0), HMT_EVAL_ROW(1, 0, 1), HMT_EVAL_ROW(1, 1, 0), HMT_EVAL_ROW(1, 1, 1)
-#undef HMT_EVAL_ROW
-  };
-  (this->*table[key])();
+  const Kernel kernel = select_kernel({stock_order(), kernel_isa, update_history, identical, friction_on});
+  with_flags(
+      [&](auto newton_pair, auto ev, auto identical_, auto friction_) {
+        eval<decltype(newton_pair)::value, decltype(ev)::value, decltype(identical_)::value,
+             decltype(friction_)::value>(kernel);
+      },
+      force->newton_pair != 0, evflag != 0, identical, friction_on);
 }
 
 /* ----------------------------------------------------------------------
@@ -395,198 +324,8 @@ void PairGranularHMT::compute(int eflag, int vflag)
    the same bits as stock's on the same neighbor list.
 ------------------------------------------------------------------------- */
 
-namespace {
-
-#if defined(__GNUC__) || defined(__clang__)
-#define HMT_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define HMT_ALWAYS_INLINE inline
-#endif
-
-constexpr int BATCH = 128;
-
-struct ContactBatch {
-  // inputs
-  double delx[BATCH], dely[BATCH];
-  double vr1[BATCH], vr2[BATCH], wr3[BATCH];
-  double h0[BATCH], h1[BATCH];                              // the displacement, updated in place
-  double radi[BATCH], radj[BATCH], mi[BATCH], mj[BATCH];    // unequal particles only
-  // outputs of the kernel: the force on i and the torques on i and j (ti, tj: subtracted)
-  double fx[BATCH], fy[BATCH], ti[BATCH], tj[BATCH];
-  // where each contact goes
-  int i[BATCH], j[BATCH];
-  double *history[BATCH];
-};
-
-struct ContactLaw {
-  double kn, kt, damp_coeff, mu, dt;
-  double r0, radsum0, reff0, meff0;    // identical particles
-};
-
-// the contact law for contacts [0, n) of the batch, up to the terms the scatter pass sums
-template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
-HMT_ALWAYS_INLINE void contact_kernel_body(ContactBatch &__restrict b,
-                                            const ContactLaw &law, const int n)
-{
-  const double kn = law.kn, kt = law.kt, dampc = law.damp_coeff, mu = law.mu, dt = law.dt;
-  const double radsum0 = law.radsum0, reff0 = law.reff0, meff0 = law.meff0;
-
-  for (int k = 0; k < n; k++) {
-    const double delx = b.delx[k], dely = b.dely[k];
-    const double r = sqrt(delx * delx + dely * dely);
-    const double rinv = 1.0 / r;
-    const double nx = delx * rinv;
-    const double ny = dely * rinv;
-    const double vr1 = b.vr1[k], vr2 = b.vr2[k];
-    const double vnnr = vr1 * nx + vr2 * ny;
-
-    double radi, radj, radsum, reff, meff;
-    if (IDENTICAL) {
-      radi = radj = law.r0;
-      radsum = radsum0;
-      reff = reff0;
-      meff = meff0;
-    } else {
-      radi = b.radi[k];
-      radj = b.radj[k];
-      radsum = radi + radj;
-      reff = radi * radj / radsum;
-      meff = b.mi[k] * b.mj[k] / (b.mi[k] + b.mj[k]);
-    }
-    const double delta = radsum - r;
-    const double a = sqrt(delta * reff);
-
-    // Hertz + Tsuji normal force
-    const double fne = StockArithmetic::hertz(kn, a, delta);
-    const double damp = StockArithmetic::eta(dampc, meff, kn, a, fne, delta);
-    const double fntot = fne - damp * vnnr;
-    if (!FRICTION) {
-      // stock: F_t = +-0 on the Coulomb limit 0, so F = n F_n + (+-0) and the torque terms are +-0; the
-      // history it stores then has no effect on any force (docs/pair_granular_hmt.md), it stays 0 here
-      b.fx[k] = nx * fntot;
-      b.fy[k] = ny * fntot;
-      continue;
-    }
-
-    // relative tangential velocity of the contact point (omega along z only; wr3 is gathered with friction)
-    const double wr3 = b.wr3[k];
-    const double vtr1 = (vr1 - nx * vnnr) + ny * wr3;
-    const double vtr2 = (vr2 - ny * vnnr) - nx * wr3;
-
-    const double fscrit = mu * fabs(fntot);
-    const double k_t = kt * a;
-
-    double h0 = b.h0[k], h1 = b.h1[k];
-    if (HISTORY_UPDATE) {
-      // rotate the displacement into the current tangent plane, keep its length
-      const double rsht = h0 * nx + h1 * ny;
-      const bool rotate = fabs(rsht) * k_t > FRAME_EPS * fscrit;
-      const double shrmag = sqrt(h0 * h0 + h1 * h1);
-      const double p0 = h0 - rsht * nx;
-      const double p1 = h1 - rsht * ny;
-      const double prjmag = sqrt(p0 * p0 + p1 * p1);
-      const double scale = (prjmag > 0) ? shrmag / ((prjmag > 0) ? prjmag : 1.0) : 0.0;
-      h0 = rotate ? p0 * scale : h0;
-      h1 = rotate ? p1 * scale : h1;
-      h0 += vtr1 * dt;
-      h1 += vtr2 * dt;
-    }
-
-    // Mindlin spring + damping
-    double fs1 = -k_t * h0 - damp * vtr1;
-    double fs2 = -k_t * h1 - damp * vtr2;
-    const double fs = sqrt(fs1 * fs1 + fs2 * fs2);
-
-    // Coulomb limit: past it the displacement is reset to give F_t on the limit (zero F_t without a
-    // displacement). Both outcomes are computed and stock's branch is selected, so the batch stays
-    // branch-free: the sliding contacts are not predictable at small mu.
-    double slid1 = fs1, slid2 = fs2, slid_h0, slid_h1;
-    StockArithmetic::slide(fscrit, fs, -1.0 / k_t, damp, vtr1, vtr2, slid1, slid2, slid_h0, slid_h1);
-    const bool sliding = fs > fscrit;
-    const bool reset = sliding && (h0 * h0 + h1 * h1 != 0.0);
-    fs1 = reset ? slid1 : (sliding ? 0.0 : fs1);
-    fs2 = reset ? slid2 : (sliding ? 0.0 : fs2);
-    b.h0[k] = reset ? slid_h0 : h0;
-    b.h1[k] = reset ? slid_h1 : h1;
-
-    const double tor3 = nx * fs2 - ny * fs1;
-    const double half_delta = 0.5 * delta;
-    b.fx[k] = nx * fntot + fs1;
-    b.fy[k] = ny * fntot + fs2;
-    b.ti[k] = (radi - half_delta) * tor3;
-    b.tj[k] = (radj - half_delta) * tor3;
-  }
-}
-
-// the kernel compiled for the baseline ISA (SSE2: two contacts per vector) and, on x86-64 with
-// GCC or Clang, also for AVX2 (four per vector) and AVX-512 (eight), chosen at run time. Neither
-// target brings FMA into this code (-ffp-contract=off forbids contraction): the same correctly
-// rounded operations, so the same bits.
-template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
-void contact_kernel_generic(ContactBatch &b, const ContactLaw &law, const int n)
-{
-  contact_kernel_body<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
-}
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define HMT_KERNEL_AVX2 1
-template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
-__attribute__((target("avx2"))) void contact_kernel_avx2(ContactBatch &b, const ContactLaw &law, const int n)
-{
-  contact_kernel_body<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
-}
-
-template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
-__attribute__((target("avx512f,prefer-vector-width=512"))) void contact_kernel_avx512(ContactBatch &b,
-                                                                                    const ContactLaw &law,
-                                                                                    const int n)
-{
-  contact_kernel_body<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
-}
-
-#endif
-
-int choose_kernel(const std::string &want, Error *error)
-{
-  if (want != "auto" && want != "avx512" && want != "avx2" && want != "generic")
-    error->all(FLERR, "Illegal pair_style granular/hmt kernel value '{}': must be auto, avx512, avx2 or generic",
-               want);
-  if (want == "generic") return KERNEL_GENERIC;
-#ifdef HMT_KERNEL_AVX2
-  const bool has512 = __builtin_cpu_supports("avx512f"), has2 = __builtin_cpu_supports("avx2");
-  if (want == "avx512" && !has512)
-    error->all(FLERR, "Pair granular/hmt: kernel avx512, but this CPU has no AVX-512 (avx512f)");
-  if (want == "avx2" && !has2) error->all(FLERR, "Pair granular/hmt: kernel avx2, but this CPU has no AVX2");
-  if (want == "avx2") return KERNEL_AVX2;
-  return has512 ? KERNEL_AVX512 : has2 ? KERNEL_AVX2 : KERNEL_GENERIC;
-#else
-  if (want != "auto")
-    error->all(FLERR, "Pair granular/hmt: kernel {}, but the plugin has no {} kernel", want, want);
-  return KERNEL_GENERIC;
-#endif
-}
-
-template <int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
-void contact_kernel(ContactBatch &b, const ContactLaw &law, const int n, const int isa)
-{
-#ifdef HMT_KERNEL_AVX2
-  if (isa == KERNEL_AVX512) {
-    contact_kernel_avx512<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
-    return;
-  }
-  if (isa == KERNEL_AVX2) {
-    contact_kernel_avx2<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
-    return;
-  }
-#endif
-  (void) isa;
-  contact_kernel_generic<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n);
-}
-
-}    // namespace
-
-template <int NEWTON_PAIR, int EVFLAG, int HISTORY_UPDATE, int IDENTICAL, int FRICTION>
-void PairGranularHMT::eval()
+template <bool NEWTON_PAIR, bool EVFLAG, bool IDENTICAL, bool FRICTION>
+void PairGranularHMT::eval(const Kernel kernel)
 {
   if (list->inum == 0) return;    // (a rank without atoms may have no per-atom arrays at all)
   const double *const x = atom->x[0];
@@ -620,7 +359,6 @@ void PairGranularHMT::eval()
   double **const firsthistory = fix_history->firstvalue;
 
   ContactBatch b;    // on the stack, uninitialised
-  const int isa = kernel_isa;
   int n = 0;
   int ii = 0, jj = 0;
 
@@ -679,7 +417,7 @@ void PairGranularHMT::eval()
     }
     if (n == 0) break;
 
-    contact_kernel<HISTORY_UPDATE, IDENTICAL, FRICTION>(b, law, n, isa);
+    kernel(b, law, n);
 
     // scatter in list order; the contacts of one i are consecutive and no
     // other contact of the batch touches f[i] meanwhile (j != i), so its sums
@@ -719,230 +457,3 @@ void PairGranularHMT::eval()
     n = 0;
   }
 }
-
-
-/* ======================================================================
-   The lifecycle, per LAMMPS version (see the header)
-====================================================================== */
-
-#if DISLOCATION_STOCK_GRANULAR_MODEL
-
-#include "GRANULAR/gran_sub_mod_normal.h"
-#include "GRANULAR/gran_sub_mod_tangential.h"
-#include "GRANULAR/granular_model.h"
-
-/* ----------------------------------------------------------------------
-   2023 and later: stock PairGranular does the lifecycle. pair_coeff builds
-   stock's model from E e nu mu; restart files are stock's (the model and,
-   by the history fix, the contacts), single() is stock's.
-------------------------------------------------------------------------- */
-
-PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
-    PairGranular(lmp), kn(0.0), kt(0.0), damp_coeff(0.0), friction(0.0),
-    kernel_isa(choose_kernel("auto", error)), kernel_logged(-1)
-{
-  // stock sets its global cutoff only in settings(), which read_restart does not call (its cutoff after a
-  // restart is then undefined, 0 in practice: no neighbors): "none", the radii decide, as after settings()
-  PairGranular::settings(0, nullptr);
-}
-
-void PairGranularHMT::settings(int narg, char **arg)
-{
-  kernel_isa = parse_style_args(narg, arg, error);
-  PairGranular::settings(0, nullptr);    // no global cutoff: from the radii, as stock's default
-}
-
-void PairGranularHMT::coeff(int narg, char **arg)
-{
-  parse_material(narg, arg, lmp);    // the checks; stock's model keeps the values
-  std::vector<std::string> words = {arg[0], arg[1], "hertz/material", arg[2], arg[3], arg[4], "tangential",
-                                    "mindlin", "NULL", "1.0", arg[5], "damping", "tsuji"};
-  std::vector<char *> args;
-  for (auto &w : words) args.push_back(&w[0]);
-  PairGranular::coeff(static_cast<int>(args.size()), args.data());
-}
-
-void PairGranularHMT::init_style()
-{
-  check_scene();
-
-  // 4 Jul 2026's stock names its history fix NEIGH_HISTORY_GRANULAR<n>, n = the pair's instance number in
-  // this process, and a restart's history is read back by a fix of the same ID only. After read_restart
-  // and "pair_style granular/hmt" the pair is another instance than the one that wrote the file: take the
-  // file's ID. 4 Feb 2025's ID is fixed: the file's history is checked only.
-  char **id_slot = history_id_slot(this, 0);
-  if (fix_history == nullptr) {
-    const std::string id = restart_history(
-        lmp, id_slot ? "^NEIGH_HISTORY_GRANULAR\\d+$" : "^NEIGH_HISTORY_GRANULAR$", SIZE_HISTORY);
-    if (id_slot && !id.empty()) {
-      delete[] *id_slot;
-      *id_slot = utils::strdup(id);
-    }
-  }
-  PairGranular::init_style();
-
-  // the coefficients of stock's model (pair_coeff * *: one model for all type pairs)
-  const auto model = models_list[types_indices[1][1]];
-  const auto normal = model->normal_model;
-  kn = hertz_kn(normal->get_emod(), normal->get_poiss());
-  kt = model->tangential_model->get_k();
-  friction = model->tangential_model->get_mu();
-  damp_coeff = StockArithmetic::alpha(normal->get_damp());
-}
-
-#else
-
-#include "neigh_request.h"
-
-/* ----------------------------------------------------------------------
-   29 Sep 2021: the style's own lifecycle, the same state as stock's there
-   (history fix ID and layout), its own restart record (E, e, nu, mu)
-------------------------------------------------------------------------- */
-
-namespace {
-// fix IDs of stock pair granular 29Sep2021 (see the header comment)
-const char *const HISTORY_ID = "NEIGH_HISTORY_GRANULAR";
-const char *const DUMMY_ID = "NEIGH_HISTORY_GRANULAR_DUMMY";
-}    // namespace
-
-PairGranularHMT::PairGranularHMT(LAMMPS *lmp) :
-    Pair(lmp), kn(0.0), kt(0.0), damp_coeff(0.0), friction(0.0), kernel_isa(choose_kernel("auto", error)),
-    kernel_logged(-1), youngs(0.0), restitution(0.0), poisson(0.0), maxrad(nullptr), fix_history(nullptr)
-{
-  single_enable = 0;
-  no_virial_fdotr_compute = 1;
-  centroidstressflag = CENTROID_NOTAVAIL;
-  finitecutflag = 1;
-
-  // placeholder for the history fix, replaced in init_style(): keeps that fix at
-  // the position of the pair_style command in the fix list (as stock does)
-  modify->add_fix(std::string(DUMMY_ID) + " all DUMMY");
-}
-
-PairGranularHMT::~PairGranularHMT()
-{
-  const char *id = fix_history ? HISTORY_ID : DUMMY_ID;
-  if (modify->find_fix(id) >= 0) modify->delete_fix(id);
-
-  if (allocated) {
-    memory->destroy(setflag);
-    memory->destroy(cutsq);
-    delete[] maxrad;
-  }
-}
-
-void PairGranularHMT::allocate()
-{
-  allocated = 1;
-  const int n = atom->ntypes;
-  memory->create(setflag, n + 1, n + 1, "pair:setflag");
-  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
-  for (int i = 1; i <= n; i++)
-    for (int j = i; j <= n; j++) setflag[i][j] = 0;
-  maxrad = new double[n + 1];
-  for (int i = 0; i <= n; i++) maxrad[i] = 0.0;
-}
-
-void PairGranularHMT::settings(int narg, char **arg)
-{
-  kernel_isa = parse_style_args(narg, arg, error);
-}
-
-void PairGranularHMT::coeff(int narg, char **arg)
-{
-  const Material m = parse_material(narg, arg, lmp);
-  if (!allocated) allocate();
-  youngs = m.E;
-  restitution = m.e;
-  poisson = m.nu;
-  friction = m.mu;
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) setflag[i][j] = 1;
-}
-
-void PairGranularHMT::init_style()
-{
-  check_scene();
-
-  // one material: the same coefficients for every pair, evaluated as stock does
-  kn = hertz_kn(youngs, poisson);
-  const double gi = 2.0 * (2.0 - poisson) * (1.0 + poisson) / youngs;
-  kt = 8.0 * (1.0 / (gi + gi));
-  damp_coeff = StockArithmetic::alpha(restitution);
-
-  // radius-sized half list; contacts flagged for the history fix
-  const int irequest = neighbor->request(this, instance_me);
-  neighbor->requests[irequest]->size = 1;
-  neighbor->requests[irequest]->history = 1;
-
-  // on the first init, the history fix takes the place of the dummy
-  if (fix_history == nullptr) {
-    restart_history(lmp, "^NEIGH_HISTORY_GRANULAR$", SIZE_HISTORY);
-    fix_history = (FixNeighHistory *) modify->replace_fix(
-        DUMMY_ID, std::string(HISTORY_ID) + " all NEIGH_HISTORY " + std::to_string(SIZE_HISTORY), 1);
-    fix_history->pair = this;
-  }
-  const int ifix = modify->find_fix(HISTORY_ID);
-  if (ifix < 0) error->all(FLERR, "Pair granular/hmt: could not find its fix {}", HISTORY_ID);
-  fix_history = (FixNeighHistory *) modify->fix[ifix];
-
-  // per-type largest radius, for the type-pair cutoffs (as stock)
-  const int ntypes = atom->ntypes;
-  auto onerad = new double[ntypes + 1];
-  for (int i = 0; i <= ntypes; i++) onerad[i] = 0.0;
-  const double *radius = atom->radius;
-  const int *type = atom->type;
-  for (int i = 0; i < atom->nlocal; i++) onerad[type[i]] = MAX(onerad[type[i]], radius[i]);
-  MPI_Allreduce(&onerad[1], &maxrad[1], ntypes, MPI_DOUBLE, MPI_MAX, world);
-  delete[] onerad;
-}
-
-double PairGranularHMT::init_one(int i, int j)
-{
-  if (setflag[i][j] == 0) error->all(FLERR, "Pair granular/hmt: pair_coeff * * E e nu mu is not set");
-
-  // cutoff = largest contact distance of the two types; types without atoms
-  // (yet) get the largest one of any types, so they do not shrink the bins
-  if (maxrad[i] > 0.0 && maxrad[j] > 0.0) return maxrad[i] + maxrad[j];
-  double cutmax = 0.0;
-  for (int k = 1; k <= atom->ntypes; k++) cutmax = MAX(cutmax, 2.0 * maxrad[k]);
-  return cutmax;
-}
-
-double PairGranularHMT::atom2cut(int i)
-{
-  return 2.0 * atom->radius[i];
-}
-
-double PairGranularHMT::radii2cut(double r1, double r2)
-{
-  return r1 + r2;
-}
-
-// restart: the material (the history is written by the fix)
-void PairGranularHMT::write_restart(FILE *fp)
-{
-  const double material[4] = {youngs, restitution, poisson, friction};
-  fwrite(material, sizeof(double), 4, fp);
-}
-
-void PairGranularHMT::read_restart(FILE *fp)
-{
-  allocate();
-  double material[4];
-  if (comm->me == 0) utils::sfread(FLERR, material, sizeof(double), 4, fp, nullptr, error);
-  MPI_Bcast(material, 4, MPI_DOUBLE, 0, world);
-  youngs = material[0];
-  restitution = material[1];
-  poisson = material[2];
-  friction = material[3];
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) setflag[i][j] = 1;
-}
-
-double PairGranularHMT::memory_usage()
-{
-  return (double) (atom->ntypes + 1) * sizeof(double);
-}
-
-#endif

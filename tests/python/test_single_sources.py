@@ -1,7 +1,8 @@
 """One source of truth per fact: each test parses every copy of one fact and fails when a copy drifts.
 
-    Tsuji's kappa(e) polynomial  inputs/include/model.lmp (twice, and its derivative), pair_granular_hmt.cpp (in
-                                 the summation order of each LAMMPS version's stock pair granular),
+    Tsuji's kappa(e) polynomial  inputs/include/model.lmp (twice, and its derivative), pair granular/hmt's
+                                 lifecycles granular_2021/ and granular_2023/ (in the summation order of each
+                                 generation's stock pair granular),
                                  analysis/force_law.py (KAPPA_COEFFS, the reference)
     the case CSV columns         inputs/include/outputs.lmp (header, row, thermo), analysis/series.py; relax.lmp and
                                  shear.lmp use the row variable, never a copy of it
@@ -53,13 +54,14 @@ def test_tsuji_coefficients_agree():
     model = (INC / "model.lmp").read_text()
     target = re.search(r"variable kappa_target equal \"\(([^)]*)\)", model)[1]
     newton = re.search(r"v_e_pair-\(\(([^)]*)\)-v_kappa_target\)/\(([^)]*)\)", model)
-    cpp = (PLUGIN / "pair_granular_hmt.cpp").read_text()
-    body_2021 = re.search(r"double tsuji_alpha_2021\(double e\)\n\{(.*?)\n\}", cpp, re.S)[1]
-    body_2023 = re.search(r"double tsuji_alpha_2023\(double e\)\n\{(.*?)\n\}", cpp, re.S)[1]
+    def alpha_body(generation):
+        cpp = (PLUGIN / f"granular_{generation}" / "pair_granular_hmt_base.cpp").read_text()
+        return re.search(r"double tsuji_alpha\(double e\)\n\{(.*?)\n\}", cpp, re.S)[1]
+    body_2021, body_2023 = alpha_body(2021), alpha_body(2023)
     sum_2023 = " ".join(re.findall(r"alpha \+?= (.*?);", body_2023, re.S))
     copies = {"model.lmp kappa_target": lmp_poly(target, "e"), "model.lmp Newton step": lmp_poly(newton[1], "e_pair"),
-              "pair_granular_hmt.cpp (2021 order)": cpp_poly(re.search(r"return (.*?);", body_2021, re.S)[1], "e"),
-              "pair_granular_hmt.cpp (2023 order)": cpp_poly(sum_2023, "e")}
+              "granular_2021/pair_granular_hmt_base.cpp": cpp_poly(re.search(r"return (.*?);", body_2021, re.S)[1], "e"),
+              "granular_2023/pair_granular_hmt_base.cpp": cpp_poly(sum_2023, "e")}
     for where, coeffs in copies.items():
         assert coeffs == ref, where
     derivative = lmp_poly(newton[2], "e_pair")
