@@ -76,7 +76,7 @@ set(MPI_CXX_SKIP_MPICXX TRUE)
 find_package(MPI REQUIRED COMPONENTS CXX)
 
 # pair granular/hmt's contact kernel, without LAMMPS: its instantiations for each instruction set, linked into
-# the plugin. The only sources built with these flags: sqrt without
+# the plugin and into the kernel's unit test (tests/unit). The only sources built with these flags: sqrt without
 # errno and no FP traps let the kernel vectorise; none of them changes a value (no reassociation, no FMA
 # contraction: results stay bitwise equal to stock)
 add_library(granular_hmt_kernel OBJECT lammps_plugin/pair_granular_hmt_kernel.cpp)

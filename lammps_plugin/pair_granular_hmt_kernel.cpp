@@ -4,7 +4,7 @@
    -fno-math-errno -fno-trapping-math -ffp-contract=off (CMakeLists.txt):
    sqrt without errno and no FP traps let the loop vectorise; none of these
    changes a value (no reassociation, no FMA contraction), so the results
-   stay stock's bits. No LAMMPS include.
+   stay stock's bits. No LAMMPS include: the unit test links this file too.
 ------------------------------------------------------------------------- */
 
 #include "pair_granular_hmt_kernel.h"

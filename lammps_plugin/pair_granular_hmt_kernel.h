@@ -3,7 +3,8 @@
    (pair_granular_hmt.cpp) gathers the touching pairs of the neighbor list
    into a ContactBatch, a kernel computes the contact law on the batch, the
    glue scatters forces, torques and history back. The kernel is compiled in
-   pair_granular_hmt_kernel.cpp (one copy per instruction set).
+   pair_granular_hmt_kernel.cpp (one copy per instruction set) and unit-tested
+   against the stock formula by tests/unit/test_granular_hmt_kernel.cpp.
 
    Per contact the operations are those of stock pair granular in its order
    (StockArithmetic*), with the z terms left out: in 2d they are exact zeros

@@ -3,7 +3,8 @@
     Tsuji's kappa(e) polynomial  inputs/include/model.lmp (twice, and its derivative), pair granular/hmt's
                                  lifecycles granular_2021/ and granular_2023/ (in the summation order of each
                                  generation's stock pair granular),
-                                 analysis/force_law.py (KAPPA_COEFFS, the reference)
+                                 tests/unit/test_granular_hmt_kernel.cpp, analysis/force_law.py (KAPPA_COEFFS,
+                                 the reference)
     the case CSV columns         inputs/include/outputs.lmp (header, row, thermo), analysis/series.py; relax.lmp and
                                  shear.lmp use the row variable, never a copy of it
     the atom types               inputs/include/geometry.lmp, analysis/atom_types.py, fix dislocation/lattice's
@@ -62,6 +63,9 @@ def test_tsuji_coefficients_agree():
     copies = {"model.lmp kappa_target": lmp_poly(target, "e"), "model.lmp Newton step": lmp_poly(newton[1], "e_pair"),
               "granular_2021/pair_granular_hmt_base.cpp": cpp_poly(re.search(r"return (.*?);", body_2021, re.S)[1], "e"),
               "granular_2023/pair_granular_hmt_base.cpp": cpp_poly(sum_2023, "e")}
+    unit = (ROOT / "tests" / "unit" / "test_granular_hmt_kernel.cpp").read_text()
+    listed = re.search(r"const double c\[7\] = \{([^}]*)\}", unit)[1]
+    copies["tests/unit/test_granular_hmt_kernel.cpp"] = {k: float(c) for k, c in enumerate(listed.split(","))}
     for where, coeffs in copies.items():
         assert coeffs == ref, where
     derivative = lmp_poly(newton[2], "e_pair")
