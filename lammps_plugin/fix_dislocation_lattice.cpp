@@ -17,6 +17,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_dislocation_lattice.h"
+#include "parameter_ranges.h"
 
 #include "atom.h"
 #include "atom_vec.h"
@@ -73,13 +74,15 @@ FixDislocationLattice::FixDislocationLattice(LAMMPS *lmp, int narg, char **arg) 
       error->all(FLERR, "Fix dislocation/lattice: unknown keyword '{}'", arg[iarg]);
   }
 
-  if (nx < 2) error->all(FLERR, "Fix dislocation/lattice: Nx = {} must be >= 2", nx);
-  if (ny < 4 || ny % 2) error->all(FLERR, "Fix dislocation/lattice: Ny = {} must be even and >= 4", ny);
-  if (!(alpha >= 0.8 && alpha <= 1.0))
-    error->all(FLERR, "Fix dislocation/lattice: alpha = {} outside [0.8, 1.0] (overlap above 20% of d, "
-               "or particles not in contact)", alpha);
-  if (!(diameter > 0.0)) error->all(FLERR, "Fix dislocation/lattice: diameter d = {} must be > 0", diameter);
-  if (!(density > 0.0)) error->all(FLERR, "Fix dislocation/lattice: density rho = {} must be > 0", density);
+  // the ranges of inputs/parameters.txt, which the decks check too
+  using namespace ParameterRanges;
+  if (!Nx_ok(nx)) error->all(FLERR, "Fix dislocation/lattice: Nx = {} {}", nx, Nx_rule);
+  if (!Ny_ok(ny)) error->all(FLERR, "Fix dislocation/lattice: Ny = {} {}", ny, Ny_rule);
+  if (!alpha_ok(alpha))
+    error->all(FLERR, "Fix dislocation/lattice: alpha = {} {} (beyond: overlap above 20% of d, or particles "
+               "not in contact)", alpha, alpha_rule);
+  if (!d_ok(diameter)) error->all(FLERR, "Fix dislocation/lattice: diameter d = {} {}", diameter, d_rule);
+  if (!rho_ok(density)) error->all(FLERR, "Fix dislocation/lattice: density rho = {} {}", density, rho_rule);
   const bigint natoms_expected = (bigint) (2 * (bigint) nx + dislocation) * ny / 2;
   if (natoms_expected > MAXTAGINT)
     error->all(FLERR, "Fix dislocation/lattice: {} atoms exceed the atom ID range", natoms_expected);

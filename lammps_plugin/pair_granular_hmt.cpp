@@ -33,6 +33,7 @@
 ------------------------------------------------------------------------- */
 
 #include "pair_granular_hmt.h"
+#include "parameter_ranges.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -129,11 +130,12 @@ Material parse_material(int narg, char **arg, LAMMPS *lmp)
   m.e = utils::numeric(FLERR, arg[3], false, lmp);
   m.nu = utils::numeric(FLERR, arg[4], false, lmp);
   m.mu = utils::numeric(FLERR, arg[5], false, lmp);
-  if (!(m.E > 0.0)) error->all(FLERR, "Pair granular/hmt: Young's modulus E must be > 0");
-  if (!(m.e > 0.0 && m.e <= 1.0))
-    error->all(FLERR, "Pair granular/hmt: restitution coefficient e must be in (0, 1]");
-  if (!(m.nu > -1.0 && m.nu <= 0.5)) error->all(FLERR, "Pair granular/hmt: Poisson's ratio must be in (-1, 0.5]");
-  if (!(m.mu >= 0.0)) error->all(FLERR, "Pair granular/hmt: friction coefficient mu must be >= 0");
+  // the ranges of inputs/parameters.txt, which the decks check too
+  using namespace ParameterRanges;
+  if (!E_ok(m.E)) error->all(FLERR, "Pair granular/hmt: Young's modulus E = {} {}", m.E, E_rule);
+  if (!e_ok(m.e)) error->all(FLERR, "Pair granular/hmt: restitution coefficient e = {} {}", m.e, e_rule);
+  if (!nu_ok(m.nu)) error->all(FLERR, "Pair granular/hmt: Poisson's ratio nu = {} {}", m.nu, nu_rule);
+  if (!mu_ok(m.mu)) error->all(FLERR, "Pair granular/hmt: friction coefficient mu = {} {}", m.mu, mu_rule);
   return m;
 }
 

@@ -1,5 +1,5 @@
 """The decks' variables as the decks declare them: each `variable NAME index DEFAULT  # comment` line (with the
-comment's indented continuation lines) and what inputs/include/check_params.lmp requires of each (its messages).
+comment's indented continuation lines) and what the deck's checks require of each (their messages).
 analysis.cli.reference_pages writes docs/deck-variables.md from them.
 """
 import re
@@ -9,7 +9,7 @@ from .files import ROOT
 
 DECK = ROOT / "inputs" / "in.dislocation.lmp"
 FAST = ROOT / "inputs" / "in.fast.lmp"
-CHECKS = ROOT / "inputs" / "include" / "check_params.lmp"
+CHECKS = (ROOT / "inputs" / "include" / "check_params.lmp", ROOT / "inputs" / "include" / "check_relations.lmp")
 
 VARIABLE_RE = re.compile(r"^variable\s+(\w+)\s+index\s+(\S+)\s*(?:#\s?(.*))?$")
 CONTINUATION_RE = re.compile(r"^\s+#\s?(.*)$")
@@ -35,11 +35,13 @@ def deck_variables(path):
     return out
 
 
-def deck_checks(path=CHECKS):
-    """{name: [what the check requires, ...]} from check_params.lmp's messages, in order, without repeats; the
+def deck_checks(paths=CHECKS):
+    """{name: [what the check requires, ...]} from the messages of the deck's checks (check_params.lmp, generated
+    from inputs/parameters.txt, then check_relations.lmp), in order, without repeats; the
     finiteness check, which every number has, is left out ('${other}' references read as the other's name)."""
     out = {}
-    for name, rule in CHECK_RE.findall(Path(path).read_text(encoding="utf-8")):
+    text = "".join(Path(p).read_text(encoding="utf-8") for p in paths)
+    for name, rule in CHECK_RE.findall(text):
         rule = re.sub(r"\$\{(\w+)\}", r"\1", re.sub(r" = \$\{\w+\}", "", rule))
         if rule == "is not a finite number":
             continue

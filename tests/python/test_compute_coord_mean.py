@@ -274,7 +274,7 @@ run 80 upto
 
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_counts_valid_after_a_mid_run_halt(configs, tmp_path, nprocs):
-    """Regression (docs/reproduction.md: Zbar wrong after a halt, when the compute used an occasional list): in
+    """Regression (docs/notebook/2026-12-14-sweeps-log.md: Zbar wrong after a halt, with an occasional list): in
     a flowing crystal, every frame before and after a fix halt ... error continue equals the brute-force count
     from its positions and radii."""
     run_script(HALT.format(restart=configs["sheared"], model=model_script()), tmp_path, nprocs=nprocs, timeout=600)

@@ -264,12 +264,12 @@ def lattice_box(**kw):
 
 
 BAD_INPUTS = {
-    "Nx<2": (lattice_box(nx=1), f"{FIX} 1 4 0.93 {D} {RHO}", ["Nx = 1 must be >= 2"]),
-    "odd Ny": (lattice_box(ny=5), f"{FIX} 6 5 0.93 {D} {RHO}", ["Ny = 5 must be even and >= 4"]),
-    "Ny<4": (lattice_box(ny=2), f"{FIX} 6 2 0.93 {D} {RHO}", ["Ny = 2 must be even and >= 4"]),
-    "alpha 0": (lattice_box(), f"{FIX} 6 4 0 {D} {RHO}", ["alpha = 0 outside [0.8, 1.0]"]),
-    "alpha negative": (lattice_box(), f"{FIX} 6 4 -0.93 {D} {RHO}", ["alpha = -0.93 outside [0.8, 1.0]"]),
-    "alpha 1.5": (lattice_box(alpha=1.5), f"{FIX} 6 4 1.5 {D} {RHO}", ["alpha = 1.5 outside [0.8, 1.0]"]),
+    "Nx<2": (lattice_box(nx=1), f"{FIX} 1 4 0.93 {D} {RHO}", ["Nx = 1 must be an integer >= 2"]),
+    "odd Ny": (lattice_box(ny=5), f"{FIX} 6 5 0.93 {D} {RHO}", ["Ny = 5 must be an even integer >= 4"]),
+    "Ny<4": (lattice_box(ny=2), f"{FIX} 6 2 0.93 {D} {RHO}", ["Ny = 2 must be an even integer >= 4"]),
+    "alpha 0": (lattice_box(), f"{FIX} 6 4 0 {D} {RHO}", ["alpha = 0 must lie in [0.8, 1.0]"]),
+    "alpha negative": (lattice_box(), f"{FIX} 6 4 -0.93 {D} {RHO}", ["alpha = -0.93 must lie in [0.8, 1.0]"]),
+    "alpha 1.5": (lattice_box(alpha=1.5), f"{FIX} 6 4 1.5 {D} {RHO}", ["alpha = 1.5 must lie in [0.8, 1.0]"]),
     "d 0": (lattice_box(), f"{FIX} 6 4 0.93 0 {RHO}", ["diameter d = 0 must be > 0"]),
     "rho negative": (lattice_box(), f"{FIX} 6 4 0.93 {D} -5", ["density rho = -5 must be > 0"]),
     "Nx not integer": (lattice_box(), f"{FIX} six 4 0.93 {D} {RHO}", ["Expected integer parameter", "six"]),

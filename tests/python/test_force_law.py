@@ -308,11 +308,11 @@ def test_restitution_newton_solve(tmp_path, e):
 
 def test_restitution_below_the_fit_is_an_error(tmp_path):
     """Below e = 0.1141407 (sqrt(2) kappa(e) = kappa(0)) the e_pair giving the rebound e is negative: model.lmp
-    stops, and the deck's own check (check_params.lmp) uses that root rounded up."""
+    stops, and the deck's own check (check_relations.lmp) uses that root rounded up."""
     root = brentq(lambda e: math.sqrt(2) * fl.kappa(e) - fl.kappa(0.0), 0.01, 0.5, xtol=1e-15)
     assert fl.e_pair_for(0.11415) >= 0.0 > fl.e_pair_for(0.11414)
     assert math.ceil(root * 1e5) / 1e5 == 0.11415
-    deck = (ROOT / "inputs/include/check_params.lmp").read_text()
+    deck = (ROOT / "inputs/include/check_relations.lmp").read_text()
     assert '${damping} == restitution && ${e} < 0.11415"' in deck
     p1, p2 = contact_at(0.0)
     with pytest.raises(LammpsError) as err:

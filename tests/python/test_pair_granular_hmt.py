@@ -388,7 +388,12 @@ REFUSED = {
     "kernel_value": ("pair_style granular/hmt kernel sse\n",
                      "kernel value 'sse': must be auto, avx512, avx2 or generic"),
     "kernel_missing": ("pair_style granular/hmt kernel\n", "kernel: missing value"),
-    "bad_e": ("pair_style granular/hmt\npair_coeff * * 1e6 1.5 0.45 0.1\n", "restitution"),
+    # the ranges of inputs/parameters.txt (lammps_plugin/parameter_ranges.h)
+    "bad_E": ("pair_style granular/hmt\npair_coeff * * 0 0.6 0.45 0.1\n", "Young's modulus E = 0 must be > 0"),
+    "bad_e": ("pair_style granular/hmt\npair_coeff * * 1e6 1.5 0.45 0.1\n",
+              "restitution coefficient e = 1.5 must lie in (0, 1]"),
+    "bad_nu": ("pair_style granular/hmt\npair_coeff * * 1e6 0.6 0.6 0.1\n", "Poisson's ratio nu = 0.6 must lie in (-1, 0.5]"),
+    "bad_mu": ("pair_style granular/hmt\npair_coeff * * 1e6 0.6 0.45 -0.1\n", "friction coefficient mu = -0.1 must be >= 0"),
     "no_ghost_velocity": (GOOD_PAIR + "comm_modify vel no\n", "comm_modify vel yes"),
     "hybrid": ("pair_style hybrid granular/hmt\npair_coeff * * granular/hmt 1e6 0.6 0.45 0.1\n", "pair hybrid"),
     "freeze": (GOOD_PAIR + "group bottom type 2\nfix frozen bottom freeze\n", "fix freeze"),

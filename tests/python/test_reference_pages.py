@@ -15,7 +15,7 @@ from lmp_helpers import deck_defaults
 
 @pytest.mark.parametrize("page", sorted(ref.PAGES))
 def test_the_page_is_current(page):
-    assert (ref.DOCS / page).read_text(encoding="utf-8") == ref.PAGES[page](), f"docs/{page} is stale: scripts/analysis reference"
+    assert (ref.TREE / page).read_text(encoding="utf-8") == ref.PAGES[page](), f"{page} is stale: scripts/analysis reference"
 
 
 def test_every_deck_variable_with_its_default_and_meaning():
@@ -50,9 +50,34 @@ def test_every_preset_and_command_is_listed():
 
 def test_check_names_a_stale_page(tmp_path, monkeypatch, capsys):
     for page in ref.PAGES:
-        (tmp_path / page).write_text((ref.DOCS / page).read_text(encoding="utf-8"))
-    monkeypatch.setattr(ref, "DOCS", tmp_path)
+        (tmp_path / page).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / page).write_text((ref.TREE / page).read_text(encoding="utf-8"))
+    monkeypatch.setattr(ref, "TREE", tmp_path)
     assert ref.main(["--check"]) == 0
-    (tmp_path / "presets.md").write_text("old\n")
+    (tmp_path / "docs" / "presets.md").write_text("old\n")
     assert ref.main(["--check"]) == 1
     assert "presets.md" in capsys.readouterr().err
+
+
+def test_the_parameter_table_covers_the_deck():
+    """inputs/parameters.txt names deck variables only, each once, and every deck variable but the free text
+    ones (paths); a malformed row is an error naming the line."""
+    from analysis.io.parameter_table import read_table
+    names = [p.name for p in read_table()]
+    assert len(names) == len(set(names))
+    free = {"outdir", "plugin", "restart_file"}
+    assert set(names) == set(deck_variables(DECK)) - free
+
+
+@pytest.mark.parametrize("row, message", [
+    ("alpha  real", "expected 'name kind rule"),
+    ("alpha  float  > 0", "expected 'name kind rule"),
+    ("alpha  real   0.8 to 1", "is none of"),
+])
+def test_a_malformed_table_row_is_named(tmp_path, row, message):
+    from analysis.io.parameter_table import read_table
+    table = tmp_path / "parameters.txt"
+    table.write_text("# comment\n" + row + "\n")
+    with pytest.raises(ValueError, match=message) as err:
+        read_table(table)
+    assert ("parameters.txt:2" in str(err.value)) or "alpha" in str(err.value)

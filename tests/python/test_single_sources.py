@@ -9,7 +9,8 @@
                                  shear.lmp use the row variable, never a copy of it
     the atom types               inputs/include/geometry.lmp, analysis/io/atom_types.py, fix dislocation/lattice's
                                  defaults
-    the parameter ranges         inputs/include/check_params.lmp against the checks of the styles that take them
+    the parameter ranges         inputs/parameters.txt (check_params.lmp and parameter_ranges.h are generated from
+                                 it); the styles that take a parameter check it with the header's predicate
     the deck's relaxation bound  inputs/in.dislocation.lmp (relax_tol_ke), analysis/run/presets.py
                                  (DECK_RELAX_TOL_KE, which paper-stepped's small-mu regimes keep)
     the deck's relax_min         inputs/in.dislocation.lmp; paper-stepped keeps it and starts its drag before it
@@ -24,6 +25,7 @@ INC = ROOT / "inputs" / "include"
 PLUGIN = ROOT / "lammps_plugin"
 
 from analysis.io import atom_types, series  # noqa: E402
+from analysis.io.parameter_table import read_table  # noqa: E402
 from analysis.reference import force_law  # noqa: E402
 
 
@@ -115,30 +117,15 @@ def test_atom_types_have_one_source():
 
 # (deck variable, C++ file, C++ variable): the deck's condition and the style's condition, as sets of
 # (comparison, bound), must be the same
-RANGES = [
-    ("nu", "pair_granular_hmt.cpp", "m.nu"),
-    ("e", "pair_granular_hmt.cpp", "m.e"),
-    ("E", "pair_granular_hmt.cpp", "m.E"),
-    ("mu", "pair_granular_hmt.cpp", "m.mu"),
-    ("alpha", "fix_dislocation_lattice.cpp", "alpha"),
-    ("d", "fix_dislocation_lattice.cpp", "diameter"),
-    ("rho", "fix_dislocation_lattice.cpp", "density"),
-    ("Nx", "fix_dislocation_lattice.cpp", "nx"),
-    ("Ny", "fix_dislocation_lattice.cpp", "ny"),
-]
-CMP = r"(<=|>=|<|>)\s*(-?[\d.]+)"
+STYLE_SOURCES = {"fix dislocation/lattice": "fix_dislocation_lattice.cpp", "pair granular/hmt": "pair_granular_hmt.cpp"}
 
 
-@pytest.mark.parametrize("var, source, cvar", RANGES, ids=[r[0] for r in RANGES])
-def test_parameter_ranges_agree(var, source, cvar):
-    deck = (INC / "check_params.lmp").read_text()
-    cond = re.search(rf'^if "([^"]*\$\{{{var}\}}\s*[<>][^"]*)" then "variable deck_failed', deck, re.M)[1]
-    deck_set = {(op, float(b)) for op, b in re.findall(rf"\$\{{{var}\}}\s*{CMP}", cond)}
-    cpp = (PLUGIN / source).read_text()
-    c = re.escape(cvar)
-    ccond = re.search(rf"if \((.*\b{c}\s*[<>].*?)\)\s*(?:error|\n)", cpp)[1]
-    cpp_set = {(op, float(b)) for op, b in re.findall(rf"\b{c}\s*{CMP}", ccond)}
-    assert deck_set and deck_set == cpp_set, (cond, ccond)
+@pytest.mark.parametrize("row", [p for p in read_table() if p.style], ids=lambda p: p.name)
+def test_the_styles_check_the_tables_ranges(row):
+    """A parameter the table marks as checked by a style is checked there through the generated header's
+    predicate (lammps_plugin/parameter_ranges.h, current by test_reference_pages), not a range of its own."""
+    source = (PLUGIN / STYLE_SOURCES[row.style]).read_text()
+    assert re.search(rf"\b{row.name}_ok\(", source) and f"{row.name}_rule" in source, row
 
 
 def test_the_decks_relaxation_bound_has_one_source():
