@@ -3,7 +3,7 @@ the yield point and the dislocation, results of sweeps, figures. Run with Debian
 matplotlib, scipy, ase, MDAnalysis); every tool is a command of `python3 -m analysis` (scripts/analysis).
 
 Its folders are layers; a module imports only from its own layer and the layers before it in this list
-(tests/python/test_analysis_imports.py reads the list from here and enforces it):
+(tests/python/project/test_analysis_imports.py reads the list from here and enforces it):
 
     io -> reference -> measures -> run -> results -> studies -> figures -> cli
 

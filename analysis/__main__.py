@@ -8,7 +8,7 @@ import importlib
 import importlib.util
 import sys
 
-# command -> module whose main(argv) it runs; the one list of the tools (tests/python/test_analysis_cli.py
+# command -> module whose main(argv) it runs; the one list of the tools (tests/python/cli/test_analysis_cli.py
 # checks that every module with a main() is here)
 COMMANDS = {
     "sweep": "analysis.cli.sweep",

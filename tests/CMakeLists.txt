@@ -15,7 +15,7 @@ set(TEST_ENV
   "OMPI_MCA_rmaps_base_oversubscribe=1"
   "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
-# compute dislocation/core's rule on dump frames, without LAMMPS: python/test_core_rule.py compares it with
+# compute dislocation/core's rule on dump frames, without LAMMPS: python/plugin/test_core_rule.py compares it with
 # analysis/measures/core.py
 add_executable(core_rule_check cpp/core_rule_check.cpp ${CMAKE_SOURCE_DIR}/lammps_plugin/dislocation_core_rule.cpp)
 target_include_directories(core_rule_check PRIVATE ${CMAKE_SOURCE_DIR}/lammps_plugin)
@@ -31,7 +31,7 @@ foreach(script lmp_features plugin_load sanitizers)
   set_tests_properties(${script} PROPERTIES ENVIRONMENT "${TEST_ENV}" TIMEOUT 1200)
 endforeach()
 
-file(GLOB PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+file(GLOB_RECURSE PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
 foreach(file ${PYTHON_TESTS})
   get_filename_component(name ${file} NAME_WE)
   add_test(NAME py_${name}

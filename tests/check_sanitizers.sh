@@ -22,7 +22,7 @@ export DISLOCATION_PLUGIN="$build/dislocationplugin.so"
 export CORE_RULE_CHECK="$build/tests/core_rule_check"
 cd "$PROJECT_ROOT"
 /usr/bin/python3 -m pytest -q -p no:cacheprovider "$@" \
-  tests/python/test_fix_dislocation_lattice.py tests/python/test_compute_coord_mean.py \
-  tests/python/test_compute_stress_wall.py tests/python/test_pair_granular_hmt.py \
-  tests/python/test_fix_move_ramp.py tests/python/test_fix_yield_drop.py \
-  tests/python/test_compute_dislocation_core.py tests/python/test_core_rule.py
+  tests/python/plugin/test_fix_dislocation_lattice.py tests/python/plugin/test_compute_coord_mean.py \
+  tests/python/plugin/test_compute_stress_wall.py tests/python/plugin/test_pair_granular_hmt.py \
+  tests/python/plugin/test_fix_move_ramp.py tests/python/plugin/test_fix_yield_drop.py \
+  tests/python/plugin/test_compute_dislocation_core.py tests/python/plugin/test_core_rule.py

@@ -19,7 +19,7 @@ class_strain says where):
 Both thresholds come from the 25 clear glide cases of the paper-size grid (mu <= 0.01, every alpha;
 docs/reproduction.md): their largest excess in any frame is 0, and their ratio is 1.005-1.007 with a spread
 over windows of 10 Peierls periods (the measure's noise) of at most 0.123, so GLIDE_RATIO_TOL = 0.13
-(tests/python/test_classify_grid.py recomputes both from the committed grid). The ratio catches a core that
+(tests/python/measures/test_classify_grid.py recomputes both from the committed grid). The ratio catches a core that
 is pinned while no lasting defect shows in the frames (two bisection cases near mu_c: ratios 0.41, 0.85).
 
 The former distortion measures stay as columns, with the verdict of their rule (class_dz_psi6):

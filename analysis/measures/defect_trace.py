@@ -12,7 +12,7 @@ positions of the dislocations, and the excess over the relaxed crystal,
 
 the number of defects the shear has made (or removed) beyond the relaxed crystal's own: 0 while the relaxed
 crystal's one dislocation carries the strain alone; the point defects and disordered clusters of the relaxed
-crystal (none at the paper's size, tests/python/test_defects.py) are subtracted too. A frame written twice
+crystal (none at the paper's size, tests/python/measures/test_defects.py) are subtracted too. A frame written twice
 (a resumed run's appended frame, the deck's final write_dump) counts once, its last copy.
 """
 from pathlib import Path

@@ -22,7 +22,7 @@ The rule, per frame (x periodic, y bounded by the wall rows):
    lattice vectors that sum to b). Its kind:
      'disordered'  more than `disorder_sites` sites (12: a dislocation core or a point defect involves
                    the first neighbour shell, at most 10 sites on every constructed and relaxed crystal of
-                   tests/python/test_defects.py), whatever its b: a molten patch, a broken band;
+                   tests/python/measures/test_defects.py), whatever its b: a molten patch, a broken band;
      'dislocation' b != 0: it counts as `units` dislocations (one for a unit Burgers vector);
      'point'       b = 0: a vacancy, an interstitial, a bound dipole.
    Its position is the mean of its sites (x on the circle of circumference L), and its distance from the

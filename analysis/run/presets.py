@@ -175,7 +175,7 @@ PRESETS = {
     # from a checkpoint of pass 1 (rate stepping): a glide case's at STEPPED_SLOW_RATE, a breakage case's at
     # STEPPED_BREAKAGE_RATE. The relaxation is damped from STEPPED_RELAX_DAMP_FROM steps on and stops at
     # STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
-    # 'paper' (one pass, the deck's undamped relaxation, its bound and its sampling: tests/python/test_second_pass.py;
+    # 'paper' (one pass, the deck's undamped relaxation, its bound and its sampling: tests/python/studies/test_second_pass.py;
     # the drag moved one of ten small-mu cases by -8 %, docs/notebook/2026-12-accuracy-vs-cost.md 5.17), but for where
     # the shear stops (STEPPED_POST_YIELD after the first drop, STEPPED_NO_YIELD_CAP without one).
     "paper-stepped": dict(

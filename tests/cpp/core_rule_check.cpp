@@ -3,7 +3,7 @@
    on the frames of a LAMMPS text dump, without LAMMPS: for each frame one
    line "timestep y_int x width ndefects ncore nclusters" (%.17g; x from the
    box's x origin like analysis.measures.core.Core.x, NaN without defects), which
-   tests/python/test_core_rule.py compares with analysis/measures/core.py.
+   tests/python/plugin/test_core_rule.py compares with analysis/measures/core.py.
 
    usage: core_rule_check DUMP BULK-TYPE BOTTOM-TYPE TOP-TYPE [band B] [gap G] [ideal Z]
 

@@ -1,5 +1,10 @@
 """pytest setup shared by tests/python: the import path and the `lammps` marker.
 
+The folders mirror the code: plugin/ (the styles of lammps_plugin/), decks/ (inputs/), io/, reference/,
+measures/, run/, results/, studies/, figures/ and cli/ (the layers of analysis/), docs/ (the pages that are
+tested), project/ (the import graph, single sources, release files, benchmarks). CTest registers every
+test_*.py below this directory as py_<file name>.
+
 Import path: the repository root (for `import analysis`) and this directory (for `import lmp_helpers`) are put
 on sys.path once, here, so the tests import the same way from any working directory (CTest runs them from the
 build directory, tests/check_sanitizers.sh and people from the repository root).

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from analysis.io.files import ROOT as REPO_ROOT
 from scipy.optimize import brentq
 
 from analysis.reference import force_law as fl
@@ -25,7 +27,7 @@ from analysis.run.lammps_run import LammpsError, run_case, run_script
 
 pytestmark = pytest.mark.lammps
 
-ROOT = Path(os.environ.get("PROJECT_ROOT", Path(__file__).resolve().parents[2]))
+ROOT = Path(os.environ.get("PROJECT_ROOT", REPO_ROOT))
 MODEL = ROOT / "inputs" / "include" / "model.lmp"
 
 D, RHO, E, NU = 1.0e-3, 1000.0, 1.0e6, 0.45      # the paper's Table 1

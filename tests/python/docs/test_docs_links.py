@@ -2,11 +2,10 @@
 of that page (GitHub's slugs). Pages move (the lab notebook went to docs/notebook/); a test keeps the links
 that users follow from rotting silently."""
 import re
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 LINK = re.compile(r"(?<!!)\[[^\]]*\]\(([^)\s]+)\)|!\[[^\]]*\]\(([^)\s]+)\)")
 FENCE = re.compile(r"^(```|~~~)")

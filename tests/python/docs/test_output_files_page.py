@@ -5,7 +5,7 @@ results.csv columns in CSV_COLUMNS order
 analysis.results.case_summary.summarize. Pure: reads the page and the sources, runs nothing.
 
 The page's tables are read per `## ` section; a row's name is the first backticked name of its first cell.
-section_tables() is also used by tests/python/test_analysis_cli.py, which checks a real summary.json."""
+section_tables() is also used by tests/python/cli/test_analysis_cli.py, which checks a real summary.json."""
 import ast
 import re
 from pathlib import Path
@@ -13,7 +13,7 @@ from pathlib import Path
 from analysis.io.series import COLUMNS, OPTIONAL_COLUMNS
 from analysis.results.sweep import CSV_COLUMNS
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 PAGE = ROOT / "docs" / "output-files.md"
 INPUTS = ROOT / "inputs"
 

@@ -2,13 +2,14 @@
 column follows from the grid's own measures (docs/images/reproduction/defects/, docs/reproduction.md): a
 change of the rule or of a threshold fails here until the grid is rerun and committed again."""
 import csv
-from pathlib import Path
 
 import pytest
 
+from analysis.io.files import ROOT
+
 from analysis.measures.classify import EXCESS_THRESHOLD, GLIDE_RATIO_TOL, classify_excess
 
-DEFECTS = Path(__file__).resolve().parents[2] / "docs" / "images" / "reproduction" / "defects"
+DEFECTS = ROOT / "docs" / "images" / "reproduction" / "defects"
 GRID = DEFECTS / "grid_gamma0.15_2026-12-22.csv"
 
 

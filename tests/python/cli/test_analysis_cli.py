@@ -5,12 +5,11 @@ import os
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 
 from analysis.run.lammps_run import run_case  # noqa: E402
 

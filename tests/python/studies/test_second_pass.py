@@ -7,7 +7,6 @@ import os
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -74,7 +73,7 @@ def test_second_pass_continues_the_first_from_a_checkpoint_before_the_turn(two_p
         gamma_a = dict(zip(a["step"].astype(int), a["gamma"]))
         assert gamma_a[ckpt] <= turn < gamma_a[ckpt + every], name
         # up to the turn both passes are the same shear: the wall's strain exactly, the stresses as after a
-        # mid-shear resume (tests/python/test_restart_resume.py): on the checkpoint's own step, re-evaluated
+        # mid-shear resume (tests/python/decks/test_restart_resume.py): on the checkpoint's own step, re-evaluated
         # after read_restart with full-step velocities, 2.5e-6 of the stress scale measured; 3e-8 afterwards
         before = b["gamma"] < turn
         steps = b["step"][before]

@@ -1,11 +1,10 @@
 """analysis.measures.glide on synthetic core tracks with known answers, its refusals, and the Peierls period it
 shares with inputs/include/peierls.lmp."""
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 
 from analysis.measures.glide import glide_measures, peierls_strain  # noqa: E402
 from analysis.measures.yield_point import glide_peak  # noqa: E402

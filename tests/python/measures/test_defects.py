@@ -5,7 +5,6 @@ molten patch as one disordered cluster; and one dislocation in the relaxed paper
 (the committed relaxed frames at alpha 0.91 and 0.99, the narrowest and widest cores)."""
 import gzip
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,7 +14,7 @@ from analysis.io.dump import iter_dump
 from analysis.reference.generator import box_bounds, build_atoms
 from analysis.measures.hexatic import psi6_summary
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 DATA = ROOT / "tests" / "data"
 NX, NY, ALPHA = 150, 60, 0.93
 A = ALPHA * 1e-3

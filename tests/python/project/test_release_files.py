@@ -2,9 +2,8 @@
 project(), analysis.__version__, CITATION.cff and CHANGELOG.md take it from there or state the same string;
 CITATION.cff and LICENSE name the same license (GPL-2.0-or-later, the GPL version 2 text)."""
 import re
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 
 import analysis  # noqa: E402
 

@@ -14,12 +14,11 @@
 import os
 import re
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 
 from analysis.io.dump import read_dump  # noqa: E402
 from analysis.reference.generator import (box_bounds, build_atoms, data_density, lammps_mass, release_convention,  # noqa: E402

@@ -9,12 +9,11 @@ rise, ignore dips below the relative threshold, and pick the first of several dr
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 
 from analysis.run.lammps_run import run_case  # noqa: E402
 from analysis.io.series import read_series, wall_mean  # noqa: E402

@@ -16,10 +16,11 @@ import gzip
 import math
 import os
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
+
+from analysis.io.files import ROOT
 
 from analysis.io import atom_types
 from analysis.run import lammps_run
@@ -28,7 +29,7 @@ from analysis.io.dump import read_dump
 
 pytestmark = pytest.mark.lammps        # needs the plugin's build tree (core_rule_check), not lmp
 
-DATA = Path(__file__).resolve().parents[1] / "data"
+DATA = ROOT / "tests" / "data"
 CRYSTALS = ["relaxed_a0.91_mu0.1.dump.gz", "relaxed_a0.99_mu0.1.dump.gz"]
 TOL = 1e-12                            # of L
 INT_COLUMNS = {"id", "type"}

@@ -10,7 +10,6 @@ analysis/__main__.py, is the command line, the top):
 """
 import ast
 import re
-from pathlib import Path
 
 import pytest
 

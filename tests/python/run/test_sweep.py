@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 
 from analysis.measures.classify import classify_series  # noqa: E402
 from analysis.measures.coordination import geometric_zbar  # noqa: E402

@@ -12,7 +12,6 @@ The demo (`scripts/demo`, step 1) is in a plain block and not run here: it is th
 import json
 import re
 import subprocess
-from pathlib import Path
 
 import pytest
 
@@ -33,7 +32,7 @@ def tutorial_script(out):
             (r"--preset paper-stepped", "--preset tiny-stepped")]
     for pattern, replacement in subs:
         text, n = re.subn(pattern, replacement, text, flags=re.M)
-        assert n, f"{PAGE}: the tutorial no longer has {pattern!r}; update tests/python/test_tutorial.py with it"
+        assert n, f"{PAGE}: the tutorial no longer has {pattern!r}; update tests/python/docs/test_tutorial.py with it"
     return "set -euo pipefail\n" + text
 
 

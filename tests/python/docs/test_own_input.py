@@ -1,15 +1,16 @@
 """docs/own-input.md's complete deck, as the page prints it, runs on 1 and 2 ranks and does what the page says:
 the relaxed core sits at the centre, and under shear sigma_xy rises and the core glides in +x."""
 import re
-from pathlib import Path
 
 import pytest
+
+from analysis.io.files import ROOT
 
 from analysis.run.lammps_run import run_lammps
 
 pytestmark = pytest.mark.lammps
 
-PAGE = Path(__file__).resolve().parents[2] / "docs" / "own-input.md"
+PAGE = ROOT / "docs" / "own-input.md"
 
 
 def page_deck():

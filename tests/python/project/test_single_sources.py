@@ -16,11 +16,10 @@
     the deck's relax_min         inputs/in.dislocation.lmp; paper-stepped keeps it and starts its drag before it
 """
 import re
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from analysis.io.files import ROOT  # noqa: E402
 INC = ROOT / "inputs" / "include"
 PLUGIN = ROOT / "lammps_plugin"
 
