@@ -19,7 +19,6 @@ size"), and fits steps and cost against N on a log-log scale.
 Results: OUT/cost_law.md, OUT/cost_law.json (default OUT: runs/bench_cost_law).
 """
 import argparse
-import json
 import math
 import re
 import subprocess
