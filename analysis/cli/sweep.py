@@ -9,7 +9,7 @@ from pathlib import Path
 from ..io.files import write_json_atomic
 from ..io.files import ROOT
 from ..measures.classify import CLASS_BREAK, CLASS_GLIDE
-from ..run.cases import case_dirs, is_finished
+from ..run.cases import SweepLocked, case_dirs, is_finished, sweep_lock
 from ..run.presets import DECK_RATE, PRESETS, grid_cases, preset_variables
 from ..run.runner import SweepInterrupted
 from ..results.sweep import aggregate, markdown_table, muc_from_grid, read_results
@@ -271,7 +271,14 @@ def main(argv=None):
     p.set_defaults(func=cmd_status)
 
     args = ap.parse_args(argv)
-    return args.func(args)
+    if args.cmd not in ("run", "study", "muc"):
+        return args.func(args)
+    try:
+        with sweep_lock(args.out):
+            return args.func(args)
+    except SweepLocked as exc:
+        print(f"sweep: ERROR: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

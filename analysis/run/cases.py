@@ -1,11 +1,14 @@
 """State of a case directory on disk: finished (done.json), resumable (a readable shear restart), or to be
 rerun; prepare_case makes an unfinished one ready to launch (docs/sweeps.md: resuming)."""
+import fcntl
 import json
+import os
 import re
 import shutil
 import subprocess
 import tempfile
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 from ..io.files import write_json_atomic
@@ -15,6 +18,37 @@ from .lammps_run import lmp_binary, plugin_path
 PASS2_DIR = "pass2"
 # where prepare_case moves an unfinished case directory that holds another case's variables
 MOVED_ASIDE = ".moved_aside"
+# the lock a running sweep holds on its output directory
+LOCK = ".sweep.lock"
+
+
+class SweepLocked(RuntimeError):
+    """Another sweep runs on the same output directory (the message names it)."""
+
+
+@contextmanager
+def sweep_lock(out):
+    """Hold OUT/.sweep.lock for a sweep's lifetime: a second sweep on OUT refuses (SweepLocked, naming the
+    holder's pid) instead of launching the same cases twice. An flock: the kernel releases it when its holder
+    dies, however, so a killed sweep leaves no stale lock (the file itself stays)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    fh = open(out / LOCK, "a+")
+    try:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            fh.seek(0)
+            holder = fh.read().strip() or "unknown"
+            raise SweepLocked(f"{out} is in use by another sweep (pid {holder}, lock {out / LOCK}): wait for it "
+                              "to end, or stop it, before starting one there") from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"{os.getpid()}\n")
+        fh.flush()
+        yield
+    finally:
+        fh.close()
 
 
 def read_done(case_dir):

@@ -1,6 +1,7 @@
 """Running a sweep: launch every unfinished case through LAMMPS partitions (analysis.run.launch), follow
 the partitions' screen files, summarise each case as it finishes, record failed cases, relaunch the
 interrupted ones (docs/sweeps.md)."""
+import ctypes
 import os
 import re
 import signal
@@ -29,6 +30,20 @@ def _tail(path, nbytes=16384):
             return fh.read().decode(errors="replace")
     except OSError:
         return ""
+
+
+PR_SET_PDEATHSIG = 1   # linux/prctl.h
+
+
+def _die_with(parent):
+    """preexec_fn of a launch (Linux): ask for SIGTERM when the sweep's process dies, even by SIGKILL, so no
+    mpirun outlives the sweep that supervises it (mpirun ends its ranks on SIGTERM); a parent already gone
+    before the request ends the launch at once."""
+    def request():
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        if os.getppid() != parent:
+            os._exit(143)
+    return request
 
 
 def map_in_processes(fn, items, workers=None):
@@ -166,7 +181,8 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
             if bar is not None:
                 bar.set_postfix_str(f"launch {launches}: {len(todo)} cases, {k}x{m}")
             with open(work / "mpirun.out", "w") as out_fh:
-                proc = subprocess.Popen(cmd, cwd=str(work), stdout=out_fh, stderr=subprocess.STDOUT, env=env)
+                proc = subprocess.Popen(cmd, cwd=str(work), stdout=out_fh, stderr=subprocess.STDOUT, env=env,
+                                        preexec_fn=_die_with(os.getpid()))
                 while proc.poll() is None:
                     time.sleep(poll)
                     harvest(running=True)

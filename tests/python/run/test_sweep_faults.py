@@ -1,11 +1,18 @@
-"""Faults in a sweep's case directories that prepare_case repairs before a launch (docs/reliability.md, "Faults of
-a long sweep"): a newest checkpoint cut short by a kill, and an unfinished case of other variables in the way."""
+"""Faults of a long sweep (docs/reliability.md, "Faults of a long sweep"): what prepare_case repairs before a
+launch (a newest checkpoint cut short by a kill, an unfinished case of other variables in the way), a second
+sweep on the same directory, and the sweep's own process killed with SIGKILL."""
 import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import pytest
 
+from analysis.io.files import ROOT
 from analysis.run.lammps_run import run_case
-from analysis.run.cases import MOVED_ASIDE, case_dirs, prepare_case, restart_step
+from analysis.run.cases import LOCK, MOVED_ASIDE, case_dirs, is_finished, prepare_case, restart_step, sweep_lock
 
 TINY = dict(Nx=12, Ny=8, alpha=0.93, mu=0.3, relax_steps=3000, relax_stop="converged", relax_min=1000, rate=0.5,
             strain=0.06, out_every=250, restart_every=2000)
@@ -46,3 +53,71 @@ def test_an_unfinished_case_of_other_variables_is_moved_aside(tmp_path):
     assert "moved aside to" in messages[0] and "'rate': '0.1'" in messages[0]
     assert json.loads((cdir / "case.json").read_text())["variables"]["rate"] == "0.5"   # the case anew
     assert case_dirs(tmp_path) == [cdir]                                                # the old one is not a case
+
+
+def _processes_in(work):
+    """pids of the processes (mpirun, lmp) whose working directory is a sweep's launch folder."""
+    pids = []
+    for d in Path("/proc").iterdir():
+        try:
+            if d.name.isdigit() and os.readlink(d / "cwd") == str(work):
+                pids.append(int(d.name))
+        except OSError:
+            continue
+    return pids
+
+
+def _sweep(*args):
+    return [sys.executable, "-m", "analysis", "sweep", *map(str, args)]
+
+
+def test_a_second_sweep_on_the_same_out_refuses(tmp_path):
+    """Two sweeps on one --out: the second refuses (exit 1, naming the holder's pid and the lock) before it
+    touches a case; the lock is an flock, so a holder killed with SIGKILL leaves none behind."""
+    out = tmp_path / "sweep"
+    holder = subprocess.Popen([sys.executable, "-c", "import sys, time\nfrom analysis.run.cases import sweep_lock\n"
+                               f"with sweep_lock({str(out)!r}):\n    print('held', flush=True)\n    time.sleep(600)\n"],
+                              cwd=str(ROOT), stdout=subprocess.PIPE, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        for command in ("run", "study", "muc"):
+            extra = ("--alpha", "0.93") if command == "muc" else ()
+            proc = subprocess.run(_sweep(command, "--preset", "tiny", "--out", out, "--no-progress", *extra),
+                                  cwd=str(ROOT), capture_output=True, text=True, timeout=120,
+                                  env=dict(os.environ, PYTHONPATH=str(ROOT)))
+            assert proc.returncode == 1, proc.stderr
+            assert f"is in use by another sweep (pid {holder.pid}, lock {out / LOCK})" in proc.stderr
+        assert sorted(p.name for p in out.iterdir()) == [LOCK]          # nothing else was written
+    finally:
+        holder.kill()
+        holder.wait()
+    with sweep_lock(out):                                              # the dead holder's lock is gone
+        assert (out / LOCK).read_text().strip() == str(os.getpid())
+
+
+@pytest.mark.lammps
+def test_a_sweep_killed_with_sigkill_leaves_no_mpirun(tmp_path):
+    """SIGKILL of the sweep's own process mid-case (no handler can run): its mpirun gets SIGTERM from the kernel
+    (PR_SET_PDEATHSIG) and ends its ranks, so no launch runs on unsupervised; the resume then finishes every
+    case."""
+    out = tmp_path / "sweep"
+    # rate 0.005: a shear of about a minute, which the kill interrupts
+    args = ("run", "--preset", "tiny", "--out", out, "--mus", "0.3", "--set", "rate=0.005", "--no-progress")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen(_sweep(*args), cwd=str(ROOT), env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    work = out / ".sweep"
+    t0 = time.time()
+    while time.time() - t0 < 120 and not any((out / c / "shear.csv").exists() for c in ("a0.93_mu0.3", "a0.97_mu0.3")):
+        time.sleep(0.05)
+    assert _processes_in(work), "no launch seen"
+    proc.kill()
+    proc.wait()
+    t0 = time.time()
+    while _processes_in(work) and time.time() - t0 < 10:
+        time.sleep(0.1)
+    assert _processes_in(work) == [], "mpirun or lmp outlived the sweep"
+    assert not any(is_finished(out / c) for c in ("a0.93_mu0.3", "a0.97_mu0.3"))   # ended by the kill
+    resumed = subprocess.run(_sweep(*args), cwd=str(ROOT), env=env, capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    assert all(is_finished(out / c) for c in ("a0.93_mu0.3", "a0.97_mu0.3"))
