@@ -1,6 +1,7 @@
 """Command line of the sweep (python3 -m analysis sweep run|study|aggregate|figures|muc|table|status; the
 package docstring lists the commands). Entry points only: nothing in analysis imports this module."""
 import argparse
+import contextlib
 import math
 import sys
 import time
@@ -66,7 +67,7 @@ def cmd_run(args):
                        dislocation="no" if args.control else "yes")
     if second is not None:
         cases = [dict(c, second_pass=second) if c.get("second_pass") else c for c in cases]
-    Path(args.out).mkdir(parents=True, exist_ok=True)
+    args.hold_lock()
     deck, _ = preset_variables(args.preset)
     extra = f", overridden: {' '.join(f'{k}={v}' for k, v in overrides.items())}" if overrides else ""
     if second is not None:
@@ -106,7 +107,7 @@ def cmd_study(args):
         raise SystemExit(f"preset {args.preset} defines no study (presets with one: "
                          f"{', '.join(sorted(k for k, v in PRESETS.items() if 'study' in v))})")
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    args.hold_lock()
     overrides = parse_set(args.set)
     report = {"preset": args.preset, "overrides": overrides, "stages": {}, "muc": {}}
 
@@ -166,6 +167,7 @@ def cmd_figures(args):
 
 def cmd_muc(args):
     overrides = parse_set(args.set)
+    args.hold_lock()
     results = []
     for alpha in args.alpha:
         res = muc_for_alpha(alpha, args.lo, args.hi, args.tol, args.preset, args.out, nprocs=args.np,
@@ -271,14 +273,14 @@ def main(argv=None):
     p.set_defaults(func=cmd_status)
 
     args = ap.parse_args(argv)
-    if args.cmd not in ("run", "study", "muc"):
-        return args.func(args)
-    try:
-        with sweep_lock(args.out):
+    with contextlib.ExitStack() as stack:
+        # run, study and muc take OUT's lock once their arguments have passed, before they write anything
+        args.hold_lock = lambda: stack.enter_context(sweep_lock(args.out))
+        try:
             return args.func(args)
-    except SweepLocked as exc:
-        print(f"sweep: ERROR: {exc}", file=sys.stderr)
-        return 1
+        except SweepLocked as exc:
+            print(f"sweep: ERROR: {exc}", file=sys.stderr)
+            return 1
 
 
 if __name__ == "__main__":
