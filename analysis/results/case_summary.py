@@ -31,6 +31,7 @@ from ..io.params import case_parameters
 from ..io.series import gamma_at_step, read_series, wall_mean
 from ..measures.core import find_core
 from ..measures.yield_point import yield_report, yield_rule_of_case
+from ..run.cases import missing_data
 
 PARAMETERS = ("Nx", "Ny", "alpha", "d", "rho", "dislocation", "E", "e", "nu", "mu", "damping", "dt", "skin",
               "out_every", "relax_steps", "shear_steps", "rate", "strain", "snap_strain", "H", "natoms")
@@ -88,6 +89,10 @@ def summarize(case_dir, **yield_params):
     done = json.loads(done_path.read_text())
     if done.get("status") != "complete":
         raise IncompleteCase(f"{case}: done.json status is {done.get('status')!r}, not 'complete'")
+    lacking = missing_data(case)
+    if lacking:
+        raise IncompleteCase(f"{case}: done.json says complete, but {lacking}: rerun the case (a sweep does so "
+                             "itself, from its newest checkpoint or from scratch)")
     lost = lost_history((case / "log.lammps").read_text(errors="replace")) if (case / "log.lammps").exists() else None
     if lost:
         # stock pair granular of LAMMPS 2023+ names its history fix after its instance number in the process,

@@ -11,6 +11,7 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
+from ..io.dump import frame_steps
 from ..io.files import write_json_atomic
 from .lammps_run import lmp_binary, plugin_path
 
@@ -63,6 +64,46 @@ def read_done(case_dir):
 
 def is_finished(case_dir):
     return read_done(case_dir) is not None
+
+
+def missing_data(case_dir):
+    """Why a case whose done.json says complete lacks the data it reports (a file lost or cut short after the
+    deck wrote it: a full disk, a copy interrupted, a hand edit), or None when relax.csv and shear.csv end on the
+    steps done.json gives and shear.dump's last frame is the shear's last step."""
+    case_dir = Path(case_dir)
+    done = read_done(case_dir)
+    if done is None:
+        return None
+    checks = (("relax.csv", done.get("relax_steps"), _last_series_step),
+              ("shear.csv", done.get("shear_steps"), _last_series_step),
+              ("shear.dump", done.get("shear_steps"), _last_frame_step))
+    for name, step, last_step in checks:
+        if not isinstance(step, int):
+            continue
+        path = case_dir / name
+        if not path.exists():
+            return f"{name} is missing"
+        last = last_step(path)
+        if last != step:
+            return f"{name} ends at step {last}, done.json says {step}"
+    return None
+
+
+def _last_series_step(path):
+    """The step of a series CSV's last complete row (a row cut short mid-line is not one), or None."""
+    for line in reversed(Path(path).read_bytes().split(b"\n")[1:-1]):    # the text after the last newline is cut
+        fields = line.split(b",")
+        if len(fields) > 1:
+            try:
+                return int(fields[0])
+            except ValueError:
+                return None
+    return None
+
+
+def _last_frame_step(path):
+    steps = frame_steps(path)
+    return steps[-1] if steps else None
 
 
 def restart_step(path):

@@ -12,7 +12,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from ..io.files import write_json_atomic, write_text_atomic
-from .cases import is_finished, prepare_case
+from .cases import is_finished, missing_data, prepare_case
 from .lammps_run import lmp_env
 from .launch import layout, launch_command, write_driver
 
@@ -108,6 +108,14 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
     names = [c["name"] for c in cases]
     if len(set(names)) != len(names):
         raise ValueError("duplicate case names in a sweep")
+    for c in cases:
+        # a done.json whose data was lost or cut short afterwards: the case runs again from scratch (a
+        # checkpoint could lie past rows the series has lost), prepare_case clearing the directory
+        lacking = missing_data(c["dir"])
+        if lacking:
+            for f in [Path(c["dir"]) / "done.json", *Path(c["dir"]).glob("shear.*.restart")]:
+                f.unlink()
+            log(f"sweep: {c['name']}: done.json says complete, but {lacking}; running it again from scratch")
     bar = None
     if progress:
         try:

@@ -121,3 +121,27 @@ def test_a_sweep_killed_with_sigkill_leaves_no_mpirun(tmp_path):
     resumed = subprocess.run(_sweep(*args), cwd=str(ROOT), env=env, capture_output=True, text=True, timeout=600)
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     assert all(is_finished(out / c) for c in ("a0.93_mu0.3", "a0.97_mu0.3"))
+
+
+@pytest.mark.lammps
+@pytest.mark.parametrize("cut", ["shear.csv", "relax.csv", "shear.dump"])
+def test_a_finished_case_whose_data_was_cut_short_runs_again(tmp_path, cut):
+    """done.json says complete but a file lost its end afterwards: the summary refuses the case, naming the
+    file and the steps, and the next sweep runs it again from scratch to the same series."""
+    from analysis.results.case_summary import IncompleteCase, summarize
+    out = tmp_path / "sweep"
+    args = ("run", "--preset", "tiny", "--out", out, "--alphas", "0.93", "--mus", "0.3", "--no-progress")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    first = subprocess.run(_sweep(*args), cwd=str(ROOT), env=env, capture_output=True, text=True, timeout=600)
+    cdir = out / "a0.93_mu0.3"
+    assert first.returncode == 0 and is_finished(cdir), first.stderr[-2000:]
+    series = (cdir / "shear.csv").read_text()
+    path = cdir / cut
+    path.write_bytes(path.read_bytes()[: int(path.stat().st_size * 0.7)])     # a copy or a disk that gave out
+    with pytest.raises(IncompleteCase, match=f"done.json says complete, but {cut} ends at step"):
+        summarize(cdir)
+    again = subprocess.run(_sweep(*args), cwd=str(ROOT), env=env, capture_output=True, text=True, timeout=600)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert f"a0.93_mu0.3: done.json says complete, but {cut} ends at step" in again.stderr
+    assert (cdir / "shear.csv").read_text() == series
+    assert summarize(cdir)["done"] == json.loads((cdir / "done.json").read_text())    # summarised again
