@@ -89,10 +89,6 @@ def summarize(case_dir, **yield_params):
     done = json.loads(done_path.read_text())
     if done.get("status") != "complete":
         raise IncompleteCase(f"{case}: done.json status is {done.get('status')!r}, not 'complete'")
-    lacking = missing_data(case)
-    if lacking:
-        raise IncompleteCase(f"{case}: done.json says complete, but {lacking}: rerun the case (a sweep does so "
-                             "itself, from its newest checkpoint or from scratch)")
     lost = lost_history((case / "log.lammps").read_text(errors="replace")) if (case / "log.lammps").exists() else None
     if lost:
         # stock pair granular of LAMMPS 2023+ names its history fix after its instance number in the process,
@@ -102,6 +98,10 @@ def summarize(case_dir, **yield_params):
                              f"{lost}, 'Unused restart file peratom fix info' in log.lammps): the shear after the "
                              "resume is not this case's; rerun it from scratch, or run it with -var pair "
                              "granular/hmt, which reads the file's history under any fix ID")
+    lacking = missing_data(case)
+    if lacking:
+        raise IncompleteCase(f"{case}: done.json says complete, but {lacking}: rerun the case (a sweep does so "
+                             "itself)")
     params = case_parameters(case)
     # done.json (written by the deck itself) is the authority on the step counts
     for key in ("relax_steps", "shear_steps"):
