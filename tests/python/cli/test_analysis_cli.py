@@ -100,7 +100,7 @@ def test_generator_cli_bad_arguments(tmp_path):
 def test_summary_keys_are_on_the_output_files_page(case):
     """Every top-level key of the tiny case's summary.json, and every key of its 'results', has a row in the
     summary.json section of docs/output-files.md (top-level table, then the results table)."""
-    from test_output_files_page import section_tables
+    from page_tables import section_tables
     proc = cli("summary", case)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((case / "summary.json").read_text())

@@ -4,58 +4,21 @@ results.csv columns in CSV_COLUMNS order
 (analysis.results.sweep), the done.json keys the decks write, and the summary.json keys of
 analysis.results.case_summary.summarize. Pure: reads the page and the sources, runs nothing.
 
-The page's tables are read per `## ` section; a row's name is the first backticked name of its first cell.
-section_tables() is also used by tests/python/cli/test_analysis_cli.py, which checks a real summary.json."""
+The page's tables are read per `## ` section (page_tables.section_tables; a row's name is the first backticked
+name of its first cell); tests/python/cli/test_analysis_cli.py checks a real summary.json against them too."""
 import ast
 import re
-from pathlib import Path
 
 from analysis.io.series import COLUMNS, OPTIONAL_COLUMNS
 from analysis.results.sweep import CSV_COLUMNS
 
-from analysis.io.files import ROOT  # noqa: E402
-PAGE = ROOT / "docs" / "output-files.md"
+from analysis.io.files import ROOT
+from page_tables import PAGE, section_tables
+
 INPUTS = ROOT / "inputs"
 
 SECTIONS = ("A case directory", "The time series: relax.csv, shear.csv", "params.json", "done.json", "summary.json",
             "A sweep directory", "results.csv")
-CELL_SPLIT = re.compile(r"(?<!\\)\|")     # a cell may hold an escaped \|
-SEPARATOR = re.compile(r"^\|(\s*:?-+:?\s*\|)+\s*$")
-
-
-def section_tables(page=None):
-    """{section heading: [table, ...]} of a page (default docs/output-files.md), each table the list of its
-    rows' names (the first `...` of the first cell; None for a row without one), header and separator rows
-    left out; fenced code is skipped."""
-    out, heading, table, fenced = {}, None, None, False
-    for line in Path(page or PAGE).read_text(encoding="utf-8").splitlines() + [""]:
-        if line.strip().startswith("```"):
-            fenced = not fenced
-        if fenced:
-            continue
-        if line.startswith("## "):
-            heading = line[3:].strip()
-            out.setdefault(heading, [])
-            table = None
-            continue
-        if not line.startswith("|"):
-            table = None
-            continue
-        if heading is None:
-            continue
-        if table is None:                       # a table's first line is its header
-            table = []
-            out[heading].append(table)
-            continue
-        if SEPARATOR.match(line.strip()):
-            continue
-        cells = CELL_SPLIT.split(line.strip())
-        first = cells[1] if len(cells) > 1 else ""
-        m = re.search(r"`([^`]+)`", first)
-        table.append(m[1] if m else None)
-    return out
-
-
 def section_names(heading, tables=None):
     """The row names of every table of a section, in order."""
     tables = section_tables() if tables is None else tables
