@@ -74,11 +74,12 @@ group top type 3
 
 
 def relaxation():
-    """The deck's includes after geometry.lmp up to and including relax.lmp, plus a %.17g series."""
+    """The deck's includes after geometry.lmp up to and including relax.lmp, plus a %.17g series; not
+    params.lmp, which writes params.json from geometry.lmp's variables (the stock replacement has none)."""
     inc = deck_includes()
     i_geo = next(i for i, f in enumerate(inc) if f.endswith("geometry.lmp"))
     i_relax = next(i for i, f in enumerate(inc) if f.endswith("relax.lmp"))
-    text = "".join(f"include {ROOT / f}\n" for f in inc[i_geo + 1:i_relax])
+    text = "".join(f"include {ROOT / f}\n" for f in inc[i_geo + 1:i_relax] if not f.endswith("params.lmp"))
     text += HIPREC + f"include {ROOT / inc[i_relax]}\n"
     text += ("write_dump all custom ${outdir}/final.dump id type x y vx vy omegaz "
              "modify sort id format float %.17g\n")
