@@ -16,7 +16,7 @@ What a case costs at fixed accuracy is the per-step cost times its steps: --case
 directories (done.json: relax_steps, shear_steps; params.json or log.lammps: Nx, Ny) run with the fast deck at
 its rule's rate, whose glide peak was shown converged in the dislocation speed (docs/reproduction.md, "Finite
 size"), and fits steps and cost against N on a log-log scale.
-Results: OUT/cost_law.md, OUT/cost_law.json (default OUT: runs/bench_cost_law).
+Results: OUT/cost_law.md, OUT/cost_law.json, OUT/cost_law.png (default OUT: runs/bench_cost_law).
 """
 import argparse
 import math
@@ -50,7 +50,9 @@ def measure(nx, ny, nprocs, steps, work):
     variables = dict(Nx=nx, Ny=ny, alpha=ALPHA, mu=0.1, relax_stop="steps", relax_steps=500, shear_stop="strain",
                      strain=f"{steps * rate * DT:.10g}", snap_strain=1.0, restart_every=0, outdir=str(out),
                      plugin=plugin_path())
-    cmd = [*mpi_prefix(nprocs), "/usr/bin/time", "-f", "cost_law_rss_kb %M", lmp_binary(),
+    rss = work / f"{out.name}.rss"            # GNU time appends one line per rank (stderr lines would interleave)
+    rss.unlink(missing_ok=True)
+    cmd = [*mpi_prefix(nprocs), "/usr/bin/time", "-a", "-o", str(rss), "-f", "cost_law_rss_kb %M", lmp_binary(),
            "-in", str(ROOT / "inputs" / "in.fast.lmp"), "-log", "none"]
     for k, v in variables.items():
         cmd += ["-var", k, str(v)]
@@ -62,7 +64,7 @@ def measure(nx, ny, nprocs, steps, work):
     shear = [r for r in runs((out / "log.lammps").read_text()) if r.steps > 0][-1]     # (a run 0 may follow)
     return {"Nx": nx, "Ny": ny, "nprocs": nprocs, "loop_s": shear.loop_s, "steps": shear.steps,
             "atoms": shear.atoms, "sections": shear.sections, "wall_s": wall,
-            "rss_kb": [int(v) for v in RSS_RE.findall(proc.stderr)]}
+            "rss_kb": [int(v) for v in RSS_RE.findall(rss.read_text())]}
 
 
 def fit_power(x, y):
@@ -85,6 +87,34 @@ def case_steps(dirs):
                          "natoms": p.get("natoms") or (2 * p["Nx"] + 1) * p["Ny"] // 2,
                          "relax_steps": int(done["relax_steps"]), "shear_steps": int(done["shear_steps"])})
     return rows
+
+
+def plot(rows, cases, fits, path):
+    """cost_law.png: time per step (1 and 2 ranks) and a case's 1-rank cost against N, log-log, with the fits."""
+    from analysis.figures.style import plt
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for n, mark in ((1, "o"), (2, "s")):
+        pts = sorted((r["atoms"], 1e3 * r["loop_s"] / r["steps"]) for r in rows if r["nprocs"] == n)
+        left.loglog(*zip(*pts), mark, label=f"{n} rank{'s' if n > 1 else ''}")
+        if f"per_step_np{n}" in fits:
+            p, a, _ = fits[f"per_step_np{n}"]
+            x = np.array([pts[0][0], pts[-1][0]], float)
+            left.loglog(x, 1e3 * a * x ** p, "-", lw=0.8, color=left.lines[-1].get_color(), label=f"∝ N^{p:.2f}")
+    left.set_xlabel("particles N")
+    left.set_ylabel("time per shear step [ms]")
+    left.legend(fontsize=8)
+    costed = [c for c in cases if c.get("cost_s_np1")]
+    if costed:
+        right.loglog([c["natoms"] for c in costed], [c["cost_s_np1"] / 60 for c in costed], "o", label="size-study cases")
+        if "case_cost_vs_N_at_Ny60_np1" in fits:
+            p, a, _ = fits["case_cost_vs_N_at_Ny60_np1"]
+            x = np.array([min(c["natoms"] for c in costed), max(c["natoms"] for c in costed)], float)
+            right.loglog(x, a * x ** p / 60, "-", lw=0.8, label=f"∝ N^{p:.2f} (N_y = 60)")
+        right.legend(fontsize=8)
+    right.set_xlabel("particles N")
+    right.set_ylabel("one case on 1 rank [min]")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def main(argv=None):
@@ -149,6 +179,7 @@ def main(argv=None):
         md += [f"| {k} | {p:.3f} | {a:.3g} | {res:.3f} |" for k, (p, a, res) in fits.items()]
     write_text_atomic("\n".join(md) + "\n", args.outdir / "cost_law.md")
     write_json_atomic({"started": started, "rows": rows, "cases": cases, "fits": fits}, args.outdir / "cost_law.json")
+    plot(rows, cases, fits, args.outdir / "cost_law.png")
     print("\n".join(md))
     return 0
 
