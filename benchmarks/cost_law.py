@@ -29,12 +29,16 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis.io.deck_reference import FAST, deck_variables  # noqa: E402
 from analysis.io.files import ROOT, read_json, write_json_atomic, write_text_atomic  # noqa: E402
 from analysis.io.lammps_log import runs  # noqa: E402
 from analysis.io.params import case_parameters  # noqa: E402
 from analysis.run.lammps_run import lmp_binary, lmp_env, mpi_prefix, plugin_path  # noqa: E402
 
-V_CORE, ALPHA, D, DT = 0.52, 0.93, 1.0e-3, 8.9e-6   # the fast deck's defaults (inputs/in.fast.lmp)
+# the fast deck's own defaults, read from inputs/in.fast.lmp
+_FAST = {name: float(default) for name, (default, _) in deck_variables(FAST).items()
+         if name in ("v_core", "alpha", "d", "dt")}
+V_CORE, ALPHA, D, DT = _FAST["v_core"], _FAST["alpha"], _FAST["d"], _FAST["dt"]
 RSS_RE = re.compile(r"^cost_law_rss_kb (\d+)$", re.M)
 
 
