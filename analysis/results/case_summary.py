@@ -8,8 +8,9 @@ missing one means the case is still running, was killed, or failed. summary.json
 
 summary.json:
   case        the directory
-  analysis_digest  analysis.io.files.source_digest() of the code that wrote it (a sweep recomputes a
-              summary whose digest differs from the current code's)
+  analysis_digest  ANALYSIS_DIGEST: analysis.io.files.code_digest of the results layer and all it imports,
+              as the process that wrote it loaded them (a sweep recomputes a summary whose digest
+              differs; edits elsewhere, to the runner, the figures or the command line, leave it current)
   done        done.json as written by the deck (status, relax_steps, shear_steps, final_strain, inertial_number)
   parameters  the case's parameters (analysis.io.params.case_parameters: its params.json, or for a case from
               before params.json the echoed commands of its log.lammps): Nx Ny alpha d rho dislocation E e
@@ -26,12 +27,16 @@ import re
 from pathlib import Path
 
 from ..io.dump import last_frame
-from ..io.files import json_safe, source_digest
+from ..io.files import code_digest, json_safe
 from ..io.params import case_parameters
 from ..io.series import gamma_at_step, read_series, wall_mean
 from ..measures.core import find_core
 from ..measures.yield_point import yield_report, yield_rule_of_case
 from ..run.cases import missing_data
+
+# taken when the module is imported: the code this process runs (its forked workers inherit it), not sources
+# edited while a long sweep runs, which would mark summaries its old code wrote as current
+ANALYSIS_DIGEST = code_digest(__package__)
 
 PARAMETERS = ("Nx", "Ny", "alpha", "d", "rho", "dislocation", "E", "e", "nu", "mu", "damping", "dt", "skin",
               "out_every", "relax_steps", "shear_steps", "rate", "strain", "snap_strain", "H", "natoms")
@@ -124,6 +129,6 @@ def summarize(case_dir, **yield_params):
         "core_shear_last_frame": _core(case / "shear.dump", shear),
         "shear_samples": int(len(shear)),
     }
-    return json_safe({"case": str(case), "analysis_digest": source_digest(), "done": done, "parameters": params,
+    return json_safe({"case": str(case), "analysis_digest": ANALYSIS_DIGEST, "done": done, "parameters": params,
                    "parameters_missing": [k for k in PARAMETERS if k not in params],
                    "yield_rule": yrep["params"], "results": results})

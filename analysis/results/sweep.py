@@ -9,13 +9,13 @@ import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from ..io.files import json_safe, read_json, source_digest, write_json_atomic, write_text_atomic
+from ..io.files import json_safe, read_json, write_json_atomic, write_text_atomic
 from ..io.lammps_log import loop_time
 from ..io.series import read_series, wall_mean
 from ..measures.classify import CLASS_BREAK, CLASS_GLIDE, classify_case
 from ..measures.yield_point import DEFAULTS as YIELD_DEFAULTS, find_yield
 from ..run.cases import PASS2_DIR, case_dirs, is_finished, restart_step
-from .case_summary import summarize
+from .case_summary import ANALYSIS_DIGEST, summarize
 
 
 def summarize_case(case_dir, **thresholds):
@@ -40,7 +40,7 @@ def summary_is_current(case_dir):
         return False
     try:
         summary = json.loads(s.read_text())
-        return summary.get("analysis_digest") == source_digest() and "defect_counts" in summary.get("sweep", {})
+        return summary.get("analysis_digest") == ANALYSIS_DIGEST and "defect_counts" in summary.get("sweep", {})
     except (OSError, ValueError, AttributeError):
         return False
 

@@ -128,27 +128,33 @@ def restart_readable(path, timeout=300):
         return proc.returncode == 0
 
 
-def prepare_case(case, log=print):
+def prepare_case(case, log=print, decks=None):
     """Make an unfinished case ready to launch. Returns the variables to run it with (adds resume/restart_file
     for a resumable one). Cleans a case directory that cannot be resumed. A case dict's 'seed_files' (paths)
-    are copied into a directory that starts from scratch (a second pass starts from its first pass's files)."""
+    are copied into a directory that starts from scratch (a second pass starts from its first pass's files).
+    decks: the digest of the decks it runs (analysis.run.decks), recorded in case.json; a directory holding a
+    case started with other decks is moved aside like one of other variables."""
     cdir = Path(case["dir"])
     variables = dict(case["variables"])
     record = {k: case[k] for k in ("name", "preset", "deck", "variables")}
+    if decks:
+        record["decks"] = decks
     if cdir.exists():
         old = None
         try:
             old = json.loads((cdir / "case.json").read_text())
         except (OSError, ValueError):
             pass
-        if old is not None and old.get("variables") != case["variables"]:
-            # an unfinished case of another preset or --set: kept, out of the sweep's way (case_dirs skips it)
+        if old is not None and (old.get("variables") != case["variables"]
+                                or old.get("decks", decks) != decks):
+            # an unfinished case of another preset, --set or decks: kept, out of the sweep's way (case_dirs
+            # skips it)
             aside = cdir.parent / MOVED_ASIDE / f"{cdir.name}.{time.strftime('%Y%m%dT%H%M%S')}"
             aside.parent.mkdir(exist_ok=True)
             cdir.rename(aside)
-            log(f"sweep: {case['name']}: its directory held an unfinished case with other variables "
-                f"({old.get('variables')}); moved aside to {aside}")
-            return prepare_case(case, log=log)
+            log(f"sweep: {case['name']}: its directory held an unfinished case with other variables or decks "
+                f"({old.get('variables')}, decks {old.get('decks')}); moved aside to {aside}")
+            return prepare_case(case, log=log, decks=decks)
         restarts = sorted(cdir.glob("shear.*.restart"), key=restart_step, reverse=True)
         chosen = None
         if (cdir / "shear_start.lmp").exists() and (cdir / "relax.csv").exists():

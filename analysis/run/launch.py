@@ -6,20 +6,17 @@ import shlex
 from pathlib import Path
 
 from ..io.files import write_text_atomic
-from ..io.files import ROOT
+from .decks import deck_path, materialize
 from .lammps_run import lmp_binary, mpi_prefix
-from .presets import DECK_MAIN, INCLUDE_DIR
 
 INDEX_RE = re.compile(r"^\s*variable\s+(\w+)\s+index\b", re.M)
 
 
-def deck_index_variables(decks):
-    """Names of every index variable the decks (and inputs/include/*.lmp) define."""
+def deck_index_variables(inputs):
+    """Names of every index variable the decks of inputs (a copy of inputs/) define."""
     names = set()
-    for f in list(decks) + [DECK_MAIN] + sorted(INCLUDE_DIR.glob("*.lmp")):
-        f = Path(f)
-        if f.exists():
-            names.update(INDEX_RE.findall(f.read_text()))
+    for f in sorted(Path(inputs).rglob("*.lmp")):
+        names.update(INDEX_RE.findall(f.read_text()))
     return names
 
 
@@ -30,15 +27,17 @@ def _lmp_value(v):
     return v
 
 
-def write_driver(work, launches):
+def write_driver(work, launches, inputs=None):
     """driver.lmp + case_<k>.lmp in work for launches = [(case, variables)]; returns the driver path.
-    Each case runs with on_error next unless its variables say otherwise (inputs/in.dislocation.lmp)."""
+    Each case runs with on_error next unless its variables say otherwise (inputs/in.dislocation.lmp).
+    The cases' decks are read from inputs, a copy of inputs/ (analysis.run.decks; default: the copy of the
+    decks this process took), through the link work/inputs."""
     work = Path(work)
     work.mkdir(parents=True, exist_ok=True)
     for old in work.glob("case_*.lmp"):
         old.unlink()
-    decks = {c["deck"] for c, _ in launches}
-    names = deck_index_variables(decks) | {k for _, v in launches for k in v}
+    inputs = Path(inputs or materialize(work)).resolve()
+    names = deck_index_variables(inputs) | {k for _, v in launches for k in v}
     names.discard("sweep_case")
     for k, (case, variables) in enumerate(launches, start=1):
         # a rejected deck variable ends the case, not the partition: the deck returns here (a `quit` inside one
@@ -49,7 +48,7 @@ def write_driver(work, launches):
                  f'print "SWEEP_CASE_BEGIN {case["name"]}"']
         lines += [f"variable {n} delete" for n in sorted(names | {"newton_step"})]
         lines += [f"variable {n} index {_lmp_value(v)}" for n, v in sorted(variables.items())]
-        lines += [f"include {case['deck']}", f'print "SWEEP_CASE_END {case["name"]}"']
+        lines += [f"include {deck_path(case['deck'])}", f'print "SWEEP_CASE_END {case["name"]}"']
         write_text_atomic("\n".join(lines) + "\n", work / f"case_{k}.lmp")
     driver = work / "driver.lmp"
     write_text_atomic(
@@ -60,13 +59,13 @@ def write_driver(work, launches):
         "clear\n"
         "next sweep_case\n"
         "jump SELF sweep_loop\n", driver)
-    # the cases' relative includes resolve through this link: it must name this checkout's inputs/, not
-    # those of the checkout an earlier launch in the same directory came from
+    # the decks' relative includes resolve through this link, to the copy this launch runs (never inputs/
+    # itself, whose edits would reach the cases still to come)
     link = work / "inputs"
-    if link.is_symlink() and Path(os.readlink(link)) != ROOT / "inputs":
+    if link.is_symlink() and Path(os.readlink(link)) != inputs:
         link.unlink()
     if not link.is_symlink():
-        link.symlink_to(ROOT / "inputs")
+        link.symlink_to(inputs)
     return driver
 
 

@@ -11,8 +11,9 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from ..io.files import write_json_atomic, write_text_atomic
+from ..io.files import read_json, write_json_atomic, write_text_atomic
 from .cases import is_finished, missing_data, prepare_case
+from .decks import materialize, taken
 from .lammps_run import lmp_env
 from .launch import layout, launch_command, write_driver
 
@@ -89,6 +90,24 @@ def failed_cases(work, k):
     return out
 
 
+def _decks_of_cases(cases, work, log):
+    """{case name: digest of the decks it runs} (analysis.run.decks): those this process took, except for an
+    unfinished case that started with others (inputs/ was edited before this resume): it keeps its own, from
+    their copy in work."""
+    own = taken()[0]
+    out = {}
+    for c in cases:
+        started = (read_json(Path(c["dir"]) / "case.json") or {}).get("decks")
+        keep = started and started != own and not is_finished(c["dir"]) and materialize(work, started) is not None
+        out[c["name"]] = started if keep else own
+    for d in sorted({d for d in out.values() if d != own}):
+        names = [n for n, v in out.items() if v == d]
+        log(f"sweep: inputs/ changed since {len(names)} unfinished case(s) started ({', '.join(names)}): they "
+            f"keep the decks they started with, {materialize(work, d)} (digest {d}; inputs/ now {own}). To run "
+            "them with inputs/ as it is now, use another --out")
+    return out
+
+
 def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True, max_launches=None, log=None,
               summarize=None, prune_restarts=True, launcher=None):
     """Run every unfinished case of `cases` (make_case dicts) to completion. Returns {'finished': [...],
@@ -116,6 +135,7 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
             for f in [Path(c["dir"]) / "done.json", *Path(c["dir"]).glob("shear.*.restart")]:
                 f.unlink()
             log(f"sweep: {c['name']}: done.json says complete, but {lacking}; running it again from scratch")
+    decks = _decks_of_cases(cases, work, log)
     bar = None
     if progress:
         try:
@@ -176,12 +196,15 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
             todo = [c for c in cases if not is_finished(c["dir"]) and c["name"] not in failed]
             if not todo or (max_launches is not None and launches >= max_launches):
                 break
+            # one launch runs one copy of the decks: the cases of another (started before inputs/ was edited
+            # and resumed now) go in a launch of their own
+            todo = [c for c in todo if decks[c["name"]] == decks[todo[0]["name"]]]
             k, m = layout(nprocs, partitions, len(todo))
-            launch = [(c, prepare_case(c, log=log)) for c in todo]
+            launch = [(c, prepare_case(c, log=log, decks=decks[c["name"]])) for c in todo]
             for f in list(work.glob("screen.partition.*")) + list(work.glob("log.partition.*")) + \
                     list(work.glob("tmp.lammps.variable*")):
                 f.unlink()
-            driver = write_driver(work, launch)
+            driver = write_driver(work, launch, inputs=materialize(work, decks[todo[0]["name"]]))
             cmd = launch_command(driver, k * m, k, m, launcher)
             write_text_atomic(" ".join(cmd) + "\n", work / "command.txt")
             env = lmp_env()

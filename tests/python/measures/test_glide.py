@@ -96,7 +96,7 @@ def test_glide_study_table_from_case_dirs(tmp_path):
     import csv
     import json
     import os
-    from analysis.io.files import source_digest
+    from analysis.results.case_summary import ANALYSIS_DIGEST
     from analysis.io.series import COLUMNS, OPTIONAL_COLUMNS
     from analysis.cli.glide_study import main
 
@@ -113,7 +113,7 @@ def test_glide_study_table_from_case_dirs(tmp_path):
         (d / "shear.csv").write_text("\n".join(rows) + "\n")
         (d / "case.json").write_text(json.dumps({"variables": {"mu": "0.1"}}))
         (d / "done.json").write_text(json.dumps({"status": "complete"}))
-        summary = {"analysis_digest": source_digest(), "parameters": {"Nx": NX, "Ny": NY, "alpha": 0.93, "d": 1e-3, "mu": 0.1, "rate": 0.07},
+        summary = {"analysis_digest": ANALYSIS_DIGEST, "parameters": {"Nx": NX, "Ny": NY, "alpha": 0.93, "d": 1e-3, "mu": 0.1, "rate": 0.07},
                    "results": {"yield": {"index": 25, "gamma": float(g[25]), "sxy": 0.0}},
                    "sweep": {"class": cls, "zbar_trace": [], "defect_counts": {}}}
         (d / "summary.json").write_text(json.dumps(summary))

@@ -256,19 +256,19 @@ def test_study_grid_controls_muc(tmp_path, tiny):
 def test_summary_recomputed_when_analysis_code_changed(tmp_path, tiny):
     """A summary.json written by other analysis code (its analysis_digest differs) is not reused."""
     import shutil
-    from analysis.io.files import source_digest
+    from analysis.results.case_summary import ANALYSIS_DIGEST
     from analysis.results.sweep import ensure_summary, summary_is_current
     out, _ = tiny
     case = tmp_path / "case"
     shutil.copytree(sorted(out.glob("a*_mu*"))[0], case)
     s = json.loads((case / "summary.json").read_text())
-    assert s["analysis_digest"] == source_digest() and summary_is_current(case)
+    assert s["analysis_digest"] == ANALYSIS_DIGEST and summary_is_current(case)
     s["analysis_digest"] = "0" * 16
     s["results"]["yield"] = "stale"
     (case / "summary.json").write_text(json.dumps(s))
     assert not summary_is_current(case)
     fresh = ensure_summary(case)
-    assert fresh["analysis_digest"] == source_digest() and fresh["results"]["yield"] != "stale"
+    assert fresh["analysis_digest"] == ANALYSIS_DIGEST and fresh["results"]["yield"] != "stale"
     assert summary_is_current(case)
 
 
@@ -456,15 +456,19 @@ def test_driver_files(tmp_path):
     for name in ("alpha", "mu", "Nx", "relax_stop", "restart_file", "resume", "plugin"):
         assert f"variable {name} delete" in case1
     assert case1.index("variable alpha delete") < case1.index("variable alpha index 0.93")
-    assert case1[-2].startswith("include ") and case1[-2].endswith("in.dislocation.lmp")
-    # the work folder's inputs link names this checkout's inputs/, even if an earlier launch from another
-    # checkout left one naming its own (the cases would silently run that checkout's decks)
+    assert case1[-2] == "include inputs/in.dislocation.lmp"
+    # the work folder's inputs link names the copy of inputs/ the sweep took (analysis.run.decks), even if an
+    # earlier launch left one naming another (the cases would silently run other decks)
+    from analysis.run.decks import taken
     link = tmp_path / "work" / "inputs"
-    assert link.resolve() == (ROOT / "inputs").resolve()
+    copy = tmp_path / "work" / "decks" / taken()[0] / "inputs"
+    assert link.resolve() == copy.resolve()
+    assert sorted(str(p.relative_to(copy)) for p in copy.rglob("*") if p.is_file()) == sorted(taken()[1])
+    assert all((copy / n).read_bytes() == (ROOT / "inputs" / n).read_bytes() for n in taken()[1])
     link.unlink()
-    link.symlink_to(tmp_path)
+    link.symlink_to(ROOT / "inputs")
     write_driver(tmp_path / "work", launch)
-    assert link.resolve() == (ROOT / "inputs").resolve()
+    assert link.resolve() == copy.resolve()
     assert layout(2, 2, 5) == (2, 1)
     assert layout(2, 2, 1) == (1, 1)      # a case keeps its ranks when fewer cases are left
     assert layout(4, 2, 9) == (2, 2)

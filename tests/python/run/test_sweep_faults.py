@@ -145,3 +145,80 @@ def test_a_finished_case_whose_data_was_cut_short_runs_again(tmp_path, cut):
     assert f"a0.93_mu0.3: done.json says complete, but {cut} ends at step" in again.stderr
     assert (cdir / "shear.csv").read_text() == series
     assert summarize(cdir)["done"] == json.loads((cdir / "done.json").read_text())    # summarised again
+
+
+MARK = 'print "EDITED_DECK_WAS_READ"'
+
+
+def _edit_decks(inputs):
+    """An edit a case would show in its log.lammps: a print at the top of the main deck and of the shear's part."""
+    for name in ("in.dislocation.lmp", "include/shear.lmp"):
+        (inputs / name).write_text(MARK + "\n" + (inputs / name).read_text())
+
+
+@pytest.mark.lammps
+def test_decks_edited_while_a_sweep_runs_do_not_reach_its_cases(tmp_path, monkeypatch):
+    """inputs/ edited while a sweep runs (here a copy of it, analysis.run.decks.INPUTS): the sweep's cases keep the
+    decks it started with, read from the copy in OUT/.sweep/decks/DIGEST (digest in each case.json); an
+    interrupted sweep resumed after the edit keeps them too, for the case it had not reached as well (every
+    case of a launch is prepared when it starts); a case added later takes inputs/ as it is."""
+    import shutil
+    import signal
+    import threading
+    from analysis.run import decks, runner
+    from analysis.run.presets import grid_cases
+    inputs = tmp_path / "inputs"
+    shutil.copytree(ROOT / "inputs", inputs)
+    monkeypatch.setattr(decks, "INPUTS", inputs)
+    monkeypatch.setattr(decks, "_TAKEN", None)
+    out = tmp_path / "sweep"
+
+    def cases(mus):
+        cs = grid_cases(out, "tiny", alphas=[0.93], mus=mus, overrides={"rate": "0.1"})
+        for c in cs:
+            c["deck"] = str(inputs / Path(c["deck"]).relative_to(ROOT / "inputs"))
+        return cs
+    first, second, later = (out / f"a0.93_mu{m}" for m in ("0.1", "0.3", "0.5"))
+    seen = {}
+
+    def edit_then_stop():
+        """Edit the decks once the first case relaxes, then stop the sweep (SIGTERM, as a scheduler would) once
+        the second case has a shear checkpoint."""
+        t0 = time.time()
+        while not (first / "relax.csv").exists() and time.time() - t0 < 120:
+            time.sleep(0.01)
+        seen["first finished at the edit"] = is_finished(first)
+        _edit_decks(inputs)
+        while not list(second.glob("shear.*.restart")) and time.time() - t0 < 300:
+            time.sleep(0.01)
+        os.kill(os.getpid(), signal.SIGTERM)
+    thread = threading.Thread(target=edit_then_stop)
+    thread.start()
+    with pytest.raises(runner.SweepInterrupted):
+        runner.run_cases(cases(["0.1", "0.3", "0.5"]), nprocs=1, partitions=1, progress=False, log=lambda m: None)
+    thread.join()
+    started = decks.taken()[0]
+    assert seen["first finished at the edit"] is False
+    assert is_finished(first) and not is_finished(second) and not (later / "relax.csv").exists()
+
+    # a new process resumes it (the decks it takes are the edited ones)
+    monkeypatch.setattr(decks, "_TAKEN", None)
+    logged = []
+    res = runner.run_cases(cases(["0.1", "0.3", "0.5"]), nprocs=1, partitions=1, progress=False, log=logged.append)
+    assert res["failed"] == {} and all(is_finished(c) for c in (first, second, later))
+    assert decks.taken()[0] != started
+    assert any("inputs/ changed since 2 unfinished case(s) started (a0.93_mu0.3, a0.93_mu0.5)" in m and started in m
+               for m in logged), logged
+    assert any("a0.93_mu0.3: resuming from shear." in m for m in logged), logged
+    for c in (first, second, later):
+        assert MARK not in (c / "log.lammps").read_text(), c.name
+        assert json.loads((c / "case.json").read_text())["decks"] == started
+    assert (out / ".sweep" / "inputs").resolve() == (out / ".sweep" / "decks" / started / "inputs").resolve()
+
+    # a case added to the same --out takes inputs/ as it is now
+    newest = out / "a0.97_mu0.1"
+    res = runner.run_cases([c for c in grid_cases(out, "tiny", alphas=[0.97], mus=["0.1"])
+                            if c.update(deck=str(inputs / "in.dislocation.lmp")) is None],
+                           nprocs=1, partitions=1, progress=False, log=lambda m: None)
+    assert is_finished(newest) and MARK in (newest / "log.lammps").read_text()
+    assert json.loads((newest / "case.json").read_text())["decks"] == decks.taken()[0]
