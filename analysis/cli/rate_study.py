@@ -45,8 +45,9 @@ def main(argv=None):
         if args.run:
             res = run_cases(stepping_cases(args.out, **step), nprocs=args.np, partitions=args.partitions,
                             summarize=ensure_summary)
-            if res["failed"]:
-                print(f"rate_study: failed cases: {res['failed']}", file=sys.stderr)
+            if res["failed"] or res["unfinished"] or res["unsummarized"]:
+                print(f"rate_study: failed cases: {res['failed']}, unfinished: {res['unfinished']}, without a "
+                      f"summary: {res['unsummarized']}", file=sys.stderr)
                 return 1
         rows = stepping_table(args.out, **step)
         if args.csv and rows:
@@ -68,8 +69,9 @@ def main(argv=None):
         for batch in (first, rest):
             res = run_cases(batch, nprocs=args.np, partitions=args.partitions,
                             summarize=ensure_summary)
-            if res["failed"]:
-                print(f"rate_study: failed cases: {res['failed']}", file=sys.stderr)
+            if res["failed"] or res["unfinished"] or res["unsummarized"]:
+                print(f"rate_study: failed cases: {res['failed']}, unfinished: {res['unfinished']}, without a "
+                      f"summary: {res['unsummarized']}", file=sys.stderr)
                 return 1
         return 0
     for row in table(args.out, args.csv, **grid):

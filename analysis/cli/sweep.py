@@ -12,7 +12,7 @@ from ..io.files import ROOT
 from ..measures.classify import CLASS_BREAK, CLASS_GLIDE
 from ..run.cases import SweepLocked, case_dirs, is_finished, sweep_lock
 from ..run.presets import DECK_RATE, PRESETS, grid_cases, preset_variables
-from ..run.runner import SweepInterrupted
+from ..run.runner import DiskFull, SweepInterrupted
 from ..results.sweep import aggregate, markdown_table, muc_from_grid, read_results
 from ..studies.muc import muc_for_alpha
 from ..studies.second_pass import SecondPassError, run_two_pass
@@ -92,11 +92,12 @@ def cmd_run(args):
     elapsed = time.time() - t0
     second = f", {len(res['second'])} second pass(es)" if "second" in res else ""
     print(f"sweep: {len(res['finished'])}/{len(cases)} cases finished{second}, {len(res['failed'])} failed, "
+          f"{len(res['unfinished'])} unfinished, {len(res['unsummarized'])} without a summary, "
           f"{res['launches']} launch(es), {elapsed:.1f} s", file=sys.stderr)
     if not args.no_aggregate:
         path, rows = aggregate(args.out)
         print(path)
-    return 0 if len(res["finished"]) == len(cases) else 1
+    return 0 if len(res["finished"]) == len(cases) and not res["unsummarized"] else 1
 
 
 def cmd_study(args):
@@ -119,7 +120,7 @@ def cmd_study(args):
         report["stages"][name] = dict(cases=len(cases), finished=len(res["finished"]), failed=sorted(res["failed"]),
                                       wall_s=round(time.time() - t0, 1))
         write_json_atomic(report, out / "study.json")
-        return not res["failed"]
+        return not (res["failed"] or res["unfinished"] or res["unsummarized"])
 
     try:
         ok = stage("grid", grid_cases(out, args.preset, overrides=overrides))
@@ -278,8 +279,8 @@ def main(argv=None):
         args.hold_lock = lambda: stack.enter_context(sweep_lock(args.out))
         try:
             return args.func(args)
-        except SweepLocked as exc:
-            print(f"sweep: ERROR: {exc}", file=sys.stderr)
+        except (SweepLocked, DiskFull) as exc:
+            print(f"sweep: ERROR: {exc.strerror if isinstance(exc, DiskFull) else exc}", file=sys.stderr)
             return 1
 
 

@@ -15,7 +15,8 @@ Each frame is a dict:
 
 A truncated last frame (run still writing, or killed) is dropped; a malformed complete frame raises
 DumpError. On big dumps, frame_steps(path) lists the timesteps without parsing atom lines and
-iter_dump_steps(path, steps) parses only the frames of the given timesteps.
+iter_dump_steps(path, steps) parses only the frames of the given timesteps; whole_frames(lines) checks each
+line of the frames from a file's start, for what a resumed run may append to.
 """
 from pathlib import Path
 
@@ -129,6 +130,29 @@ def _frame_starts(lines, path):
         if end > n or (end == n and natoms and len(lines[-1].split()) < len(lines[pos + 8].split()) - 2):
             return  # truncated last frame
         yield pos, timestep
+        pos = end
+
+
+def whole_frames(lines):
+    """(timestep, end line) of each frame from the start of lines (a dump's text, split) that is whole and well
+    formed, up to the first that is not: one a kill cut short, or whose cut end a later run's appended text
+    merged with. Each line is checked (an atom line has the ATOMS header's field count); nothing is parsed."""
+    pos, n = 0, len(lines)
+    while pos < n:
+        if not lines[pos].strip():
+            pos += 1
+            continue
+        try:
+            step, natoms = int(lines[pos + 1].split()[0]), int(lines[pos + 3])
+            heads = (lines[pos].startswith("ITEM: TIMESTEP") and lines[pos + 2].startswith("ITEM: NUMBER OF ATOMS")
+                     and lines[pos + 4].startswith("ITEM: BOX BOUNDS") and lines[pos + 8].startswith("ITEM: ATOMS"))
+            box = all(len(lines[pos + k].split()) in (2, 3) for k in (5, 6, 7))
+        except (ValueError, IndexError):
+            return
+        width, end = len(lines[pos + 8].split()) - 2, pos + 9 + natoms
+        if not (heads and box) or end > n or any(len(ln.split()) != width for ln in lines[pos + 9:end]):
+            return
+        yield step, end
         pos = end
 
 

@@ -11,7 +11,7 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-from ..io.dump import frame_steps
+from ..io.dump import DumpError, frame_steps, whole_frames
 from ..io.files import write_json_atomic
 from .lammps_run import lmp_binary, plugin_path
 
@@ -83,7 +83,10 @@ def missing_data(case_dir):
         path = case_dir / name
         if not path.exists():
             return f"{name} is missing"
-        last = last_step(path)
+        try:
+            last = last_step(path)
+        except (DumpError, OSError, UnicodeDecodeError) as exc:
+            return f"{name} does not parse ({exc})"
         if last != step:
             return f"{name} ends at step {last}, done.json says {step}"
     return None
@@ -104,6 +107,58 @@ def _last_series_step(path):
 def _last_frame_step(path):
     steps = frame_steps(path)
     return steps[-1] if steps else None
+
+
+def _series_end(data, step):
+    """Bytes of a series CSV to keep before a resume from `step`: up to its first line that is not a whole row
+    (cut short by a kill while it was written, or garbled) or that lies past `step`. A repeated header stays."""
+    lines = data.split(b"\n")
+    keep = len(lines[0]) + 1
+    width = len(lines[0].split(b","))
+    for line in lines[1:-1]:                  # the text after the last newline is a cut row
+        fields = line.split(b",")
+        if line != lines[0]:
+            try:
+                if len(fields) != width or int(fields[0]) > step:
+                    break
+                [float(f) for f in fields]
+            except ValueError:
+                break
+        keep += len(line) + 1
+    return keep
+
+
+def _dump_end(data, step):
+    """Bytes of a dump to keep before a resume from `step`: its whole frames up to the first frame past `step`,
+    or to the first one cut short or garbled."""
+    lines = data.split(b"\n")
+    offsets = [0]
+    for line in lines[:-1]:
+        offsets.append(offsets[-1] + len(line) + 1)
+    keep = 0
+    for timestep, end in whole_frames([ln.decode(errors="replace") for ln in lines[:-1]]):
+        if timestep > step:
+            break
+        keep = offsets[end]
+    return keep
+
+
+def trim_to_checkpoint(case_dir, step, log=print, name="case"):
+    """Cut shear.csv and shear.dump back to what a resume from the checkpoint at `step` appends to: the rows and
+    frames up to that step, without a row or frame a kill left half-written (appended to, it would merge with
+    the resumed run's first line, and the file would no longer parse). Atomic, like every rewrite here."""
+    for fname, end_of in (("shear.csv", _series_end), ("shear.dump", _dump_end)):
+        path = Path(case_dir) / fname
+        if not path.exists():
+            continue
+        data = path.read_bytes()
+        keep = end_of(data, step)
+        if keep < len(data):
+            tmp = path.with_name(f".{fname}.trim")
+            tmp.write_bytes(data[:keep])
+            os.replace(tmp, path)
+            log(f"sweep: {name}: {fname} cut back to step {step}, the checkpoint it resumes from "
+                f"({len(data) - keep} bytes after it)")
 
 
 def restart_step(path):
@@ -168,6 +223,7 @@ def prepare_case(case, log=print, decks=None):
             log(f"sweep: {case['name']}: resuming from {chosen.name}")
             for stale in ("final.restart", "failed.json", "summary.json"):
                 (cdir / stale).unlink(missing_ok=True)
+            trim_to_checkpoint(cdir, restart_step(chosen), log=log, name=case["name"])
             variables.update(resume="yes", restart_file=str(chosen))
         else:
             if any(p.name != "case.json" for p in cdir.iterdir()):

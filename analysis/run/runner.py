@@ -2,8 +2,10 @@
 the partitions' screen files, summarise each case as it finishes, record failed cases, relaunch the
 interrupted ones (docs/sweeps.md)."""
 import ctypes
+import errno
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -20,6 +22,29 @@ from .launch import layout, launch_command, write_driver
 
 class SweepInterrupted(RuntimeError):
     pass
+
+
+class DiskFull(OSError):
+    """The disk holding a sweep's output is full: the sweep stops (nothing is recorded as failed), and the same
+    command resumes it once space is freed."""
+
+
+# free space below which the disk of a sweep's output counts as full after a launch that lost cases (a write
+# that failed leaves next to nothing: LAMMPS's restarts are the largest single writes, 2-4 MB at paper size)
+DISK_FULL_BYTES = 1 << 20
+
+
+def _mount_point(path):
+    path = Path(path).resolve()
+    while not os.path.ismount(path):
+        path = path.parent
+    return path
+
+
+def _disk_full(out, exc=None):
+    free = shutil.disk_usage(out).free
+    return DiskFull(errno.ENOSPC, f"the disk holding {out} (mounted at {_mount_point(out)}) is full, {free} bytes "
+                    f"free{f' ({exc})' if exc else ''}: free space there, then run the same command again to resume")
 
 
 def _tail(path, nbytes=16384):
@@ -45,6 +70,40 @@ def _die_with(parent):
         if os.getppid() != parent:
             os._exit(143)
     return request
+
+
+def _processes_in(work):
+    """pids of the processes whose working directory is the launch folder work (its mpirun and lmp ranks)."""
+    work, pids = str(Path(work).resolve()), []
+    for d in Path("/proc").iterdir():
+        try:
+            if d.name.isdigit() and int(d.name) != os.getpid() and os.readlink(d / "cwd") == work:
+                pids.append(int(d.name))
+        except OSError:
+            continue
+    return pids
+
+
+def _end_leftovers(work, log, grace=10.0):
+    """End the processes a launch left in work (Open MPI's ranks run on after their mpirun is killed, and
+    would write into cases the next launch resumes): SIGTERM, then SIGKILL after `grace` seconds."""
+    pids = _processes_in(work)
+    if not pids:
+        return
+    log(f"sweep: {len(pids)} process(es) of the launch outlived it ({', '.join(map(str, pids))}); ending them")
+    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, grace)):
+        for pid in pids:
+            try:
+                os.kill(pid, sig)
+            except ProcessLookupError:
+                pass
+        t0 = time.time()
+        while pids and time.time() - t0 < wait:
+            time.sleep(0.05)
+            pids = _processes_in(work)
+        if not pids:
+            return
+    raise RuntimeError(f"processes {pids} of the launch in {work} do not end")
 
 
 def map_in_processes(fn, items, workers=None):
@@ -111,19 +170,35 @@ def _decks_of_cases(cases, work, log):
 def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True, max_launches=None, log=None,
               summarize=None, prune_restarts=True, launcher=None):
     """Run every unfinished case of `cases` (make_case dicts) to completion. Returns {'finished': [...],
-    'failed': {name: error}, 'launches': n}. Resumable: see the module docstring.
+    'failed': {name: error}, 'unfinished': [...] (neither: given up on, or max_launches reached), 'unsummarized':
+    {name: error} (finished, but its summary failed: it has no row in results.csv), 'launches': n}.
+    Resumable: see the module docstring. Raises SweepInterrupted on SIGTERM or SIGINT, and DiskFull when the
+    disk of the output fills up (before a launch, after one that lost cases to it, or at a write of its own).
 
     summarize: None, or a function of a finished case's directory (analysis.results.sweep.ensure_summary, which
     the layers above pass in: running a case does not depend on how its results are read), called once per
     finished case in worker processes, so a module-level function."""
+    try:
+        return _run_cases(cases, nprocs, partitions, work, poll, progress, max_launches, log, summarize,
+                          prune_restarts, launcher)
+    except DiskFull:
+        raise
+    except OSError as exc:     # any write of the sweep's own (case.json, the driver, a summary) on a full disk
+        if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+            raise _disk_full(Path(cases[0]["dir"]).parent, exc) from None
+        raise
+
+
+def _run_cases(cases, nprocs, partitions, work, poll, progress, max_launches, log, summarize, prune_restarts,
+               launcher):
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
     if not cases:
-        return {"finished": [], "failed": {}, "launches": 0}
+        return {"finished": [], "failed": {}, "unfinished": [], "unsummarized": {}, "launches": 0}
     out_root = Path(cases[0]["dir"]).parent
     work = Path(work) if work else out_root / ".sweep"
     work.mkdir(parents=True, exist_ok=True)
     failed = {}
-    launches = 0
+    launches = stalled = 0
     names = [c["name"] for c in cases]
     if len(set(names)) != len(names):
         raise ValueError("duplicate case names in a sweep")
@@ -145,7 +220,7 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
         except ImportError:
             bar = None
     seen_done = {c["name"] for c in cases if is_finished(c["dir"])}
-    summarized = set()
+    summarized, unsummarized = set(), {}
 
     # a case's summary (classifier, psi6 from its snapshots) takes seconds of CPU: while a launch runs, only
     # where it leaves a core free; else after the launch (on 2 cores it slowed 2-rank cases 1.7x)
@@ -174,8 +249,11 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
         for c, (_, exc) in zip(todo, map_in_processes(summarize, [c["dir"] for c in todo], max(1, free))):
             if isinstance(exc, SweepInterrupted):
                 raise exc              # a signal during a summary stops the sweep, as anywhere else
-            if exc is not None:        # a summary failure must not stop the sweep
+            if isinstance(exc, OSError) and exc.errno in (errno.ENOSPC, errno.EDQUOT):
+                raise _disk_full(out_root, exc)
+            if exc is not None:        # a summary failure must not stop the sweep, but it is reported
                 log(f"sweep: {c['name']}: summary failed: {exc}")
+                unsummarized[c["name"]] = str(exc)
             summarized.add(c["name"])
 
     harvest()
@@ -196,6 +274,8 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
             todo = [c for c in cases if not is_finished(c["dir"]) and c["name"] not in failed]
             if not todo or (max_launches is not None and launches >= max_launches):
                 break
+            if shutil.disk_usage(out_root).free < DISK_FULL_BYTES:
+                raise _disk_full(out_root)
             # one launch runs one copy of the decks: the cases of another (started before inputs/ was edited
             # and resumed now) go in a launch of their own
             todo = [c for c in todo if decks[c["name"]] == decks[todo[0]["name"]]]
@@ -219,6 +299,11 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
                     harvest(running=True)
                 rc = proc.wait()
             proc = None
+            _end_leftovers(work, log)
+            lost = [c for c, _ in launch if not is_finished(c["dir"])]
+            if lost and shutil.disk_usage(out_root).free < DISK_FULL_BYTES:
+                # the cases a full disk stopped are not failures of theirs: they resume once space is freed
+                raise _disk_full(out_root)
             harvest()
             for name, err in failed_cases(work, k).items():
                 c = next((c for c in cases if c["name"] == name), None)
@@ -228,18 +313,24 @@ def run_cases(cases, nprocs=2, partitions=2, work=None, poll=1.0, progress=True,
                 write_json_atomic({"case": name, "error": err, "launch": launches, "mpirun_rc": rc,
                                    "time": time.strftime("%Y-%m-%dT%H:%M:%S")}, Path(c["dir"]) / "failed.json")
                 log(f"sweep: {name} failed: {err}")
-            if rc != 0 and not failed_cases(work, k):
-                remaining = [c["name"] for c in cases if not is_finished(c["dir"])]
-                if remaining:
-                    tail = _tail(work / "mpirun.out", 3000)
-                    log(f"sweep: mpirun exited {rc} with {len(remaining)} case(s) unfinished\n{tail}")
-                    if launches >= 3 and not any(is_finished(c["dir"]) for c in todo):
-                        log("sweep: three launches in a row made no progress; giving up")
-                        break
+            # every launch is checked: a case of it neither finished nor failed ended early, whatever the exit
+            # status says (a killed rank, a driver cut short); it is launched again, to resume, until three
+            # launches in a row finish none of their cases
+            early = [c["name"] for c, _ in launch if not is_finished(c["dir"]) and c["name"] not in failed]
+            if early:
+                tail = _tail(work / "mpirun.out", 3000) if rc != 0 else ""
+                log(f"sweep: launch {launches} (exit status {rc}) ended before {len(early)} of its cases finished: "
+                    f"{', '.join(early)}; launching them again\n{tail}".rstrip())
+            stalled = stalled + 1 if early and not any(is_finished(c["dir"]) for c, _ in launch) else 0
+            if stalled >= 3:
+                log("sweep: ERROR: three launches in a row finished none of their cases; giving up")
+                break
     finally:
         for s, h in old_handlers.items():
             signal.signal(s, h)
         if bar is not None:
             bar.close()
     finished = [c["name"] for c in cases if is_finished(c["dir"])]
-    return {"finished": finished, "failed": failed, "launches": launches}
+    unfinished = [c["name"] for c in cases if c["name"] not in failed and c["name"] not in finished]
+    return {"finished": finished, "failed": failed, "unfinished": unfinished, "unsummarized": unsummarized,
+            "launches": launches}

@@ -167,6 +167,8 @@ def run_two_pass(cases, work=None, **run_kw):
             if prune and is_finished(p2["dir"]):
                 prune_checkpoints({"dir": str(Path(p2["dir"]).parent)})
         res = {"finished": res["finished"], "failed": {**res["failed"], **res2["failed"]},
+               "unfinished": res["unfinished"] + res2["unfinished"],
+               "unsummarized": {**res["unsummarized"], **res2["unsummarized"]},
                "launches": res["launches"] + res2["launches"], "second": res2["finished"]}
     return res
 

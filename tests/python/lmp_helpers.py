@@ -4,6 +4,7 @@ Imported by the test files (conftest.py puts this directory and the repository r
 run through analysis.run.lammps_run, which reads LMP_BINARY, DISLOCATION_PLUGIN, MPIEXEC from the environment (set
 by CTest) or falls back to the bootstrap's locations.
 """
+import csv
 import math
 import re
 from pathlib import Path
@@ -149,3 +150,14 @@ def lattice_sites(nx, ny, alpha, d, dislocation=True, xlo=0.0, ylo=0.0):
             else:
                 sites.append((0, r, c, xlo + u * a, ylo + (r + 1) * h))
     return np.array(sites, dtype=float)
+
+
+# results.csv columns that depend on the run rather than the physics
+DEPENDS_ON_RUN = {"wall_time_s"}
+
+
+def results_rows(path):
+    """A sweep's results.csv as {case: {column: text}}, without the columns that depend on the run: two sweeps of
+    the same cases, interrupted or not, must give equal ones."""
+    with open(path, newline="") as fh:
+        return {r["case"]: {k: v for k, v in r.items() if k not in DEPENDS_ON_RUN} for r in csv.DictReader(fh)}

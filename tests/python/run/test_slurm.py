@@ -9,7 +9,6 @@ SLURM makes a requeued job wait about two minutes before it is eligible again; t
 (`scontrol update ... StartTime=now`), which changes nothing else. Open MPI ranks under srun busy-poll, so the
 test runs them with mpi_yield_when_idle, as mpirun's --oversubscribe does, for the other tests on the same
 cores. Runs on the default LAMMPS release only: the SLURM path is the same whatever the release."""
-import csv
 import os
 import re
 import subprocess
@@ -18,6 +17,7 @@ import time
 import pytest
 
 from analysis.run.lammps_run import ROOT, default_release, lmp_env, release_dirs
+from lmp_helpers import results_rows
 
 pytestmark = pytest.mark.lammps
 
@@ -29,7 +29,6 @@ JOB_SCRIPT = ROOT / "scripts" / "sweep.sbatch"
 # would not read its history back (docs/reliability.md)
 SWEEP = ["--preset", "tiny", "--set", "rate=0.001", "--set", "restart_every=50000", "--set", "pair=granular/hmt",
          "--partitions", "2"]
-DEPENDS_ON_RUN = {"wall_time_s"}
 
 
 def default_release_only():
@@ -51,11 +50,6 @@ def job_state(env, job):
     out = subprocess.run(["scontrol", "show", "job", job], capture_output=True, text=True, env=env).stdout
     fields = dict(re.findall(r"(\w+)=(\S*)", out))
     return fields.get("JobState"), fields
-
-
-def rows(path):
-    with open(path, newline="") as fh:
-        return {r["case"]: {k: v for k, v in r.items() if k not in DEPENDS_ON_RUN} for r in csv.DictReader(fh)}
 
 
 def processes_naming(text):
@@ -106,5 +100,5 @@ def test_a_sweep_survives_its_time_limit_on_slurm(slurm, tmp_path):
     assert int(fields["Restarts"]) >= 1 and "stopped by SIGTERM" in text and "requeueing job" in text, text[-3000:]
     assert f"run {fields['Restarts']}," in text and "sweep exit 0" in text, text[-3000:]
     assert "resuming from shear." in text, "no case resumed from a restart file:\n" + text[-3000:]
-    assert rows(out / "results.csv") == rows(ref / "results.csv")
+    assert results_rows(out / "results.csv") == results_rows(ref / "results.csv")
     assert not processes_naming(str(out)), "processes of the job outlived it"

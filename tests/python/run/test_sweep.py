@@ -530,6 +530,34 @@ def test_signal_during_a_summary_stops_the_sweep(tmp_path, tiny, monkeypatch):
     assert not any("summary failed" in m for m in logged)
 
 
+def _failing_summary(case_dir):
+    raise ValueError(f"cannot summarise {Path(case_dir).name}")
+
+
+@pytest.mark.lammps
+def test_a_failed_summary_is_reported(tmp_path, tiny, monkeypatch, capsys):
+    """A finished case whose summary fails (a file it reads is broken) does not stop the sweep, but is reported:
+    run_cases lists it under 'unsummarized' (it has no results.csv row), and the run command exits 1, saying
+    how many."""
+    from analysis.run import runner
+    out, _ = tiny
+    copy = tmp_path / "sweep"
+    shutil.copytree(out, copy, ignore=shutil.ignore_patterns(".sweep"))
+    cases = presets.grid_cases(copy, "tiny")
+    for c in cases:
+        (Path(c["dir"]) / "summary.json").unlink()
+    logged = []
+    res = runner.run_cases(cases, progress=False, log=logged.append, summarize=_failing_summary)
+    assert sorted(res["unsummarized"]) == sorted(c["name"] for c in cases)
+    assert res["unsummarized"][cases[0]["name"]] == f"cannot summarise {cases[0]['name']}"
+    # the command line: the same sweep exits 1, naming the cases
+    from analysis.cli import sweep as sweep_cli
+    from analysis.studies import second_pass
+    monkeypatch.setattr(second_pass, "ensure_summary", _failing_summary)
+    assert sweep_cli.main(["run", "--preset", "tiny", "--out", str(copy), "--no-progress", "--no-aggregate"]) == 1
+    assert f"{len(cases)} without a summary" in capsys.readouterr().err
+
+
 def _square_or_fail(x):
     if x == 3:
         raise ValueError("three")
