@@ -22,6 +22,7 @@ COMMANDS = {
     "rate-study": "analysis.cli.rate_study",
     "glide-study": "analysis.cli.glide_study",
     "window-study": "analysis.cli.window_study",
+    "size-fit": "analysis.cli.size_fit",
     "generator": "analysis.cli.generator",
     "force-law": "analysis.cli.force_law",
     "reference": "analysis.cli.reference_pages",
