@@ -96,6 +96,8 @@ def fit_table(rows):
                                  f"| – | – | – |")
                     continue
                 err = f" ± {f.err:.2g}" if f.err is not None and name != "a/L^p" else ""
-                lines.append(f"{head} {name} | {f.sigma_inf:.4g}{err} | {f.p:.3g} | {100 * f.rms:.2g} % | "
+                # three parameters through three points: no residual is left to judge the form by
+                rms = "none left (3 points)" if name == "a/L^p" and len(ls) == 3 else f"{100 * f.rms:.2g} %"
+                lines.append(f"{head} {name} | {f.sigma_inf:.4g}{err} | {f.p:.3g} | {rms} | "
                              f"{_fmt_size(f, TOLERANCES[0])} | {_fmt_size(f, TOLERANCES[1])} |")
     return "\n".join(lines) + "\n"

@@ -60,3 +60,12 @@ def test_size_fit_on_the_committed_study():
     lines = proc.stdout.splitlines()
     assert lines[0].startswith("| α | μ | along |") and len(lines) > 2
     assert all(line.count("|") == 12 for line in lines)
+
+
+def test_the_reproduction_page_shows_the_fits_of_the_committed_study():
+    """docs/reproduction.md's fit table is the command's output on the committed CSV: a row added to the study
+    without the page's table redone fails here."""
+    import csv
+    with open(SIZE_CSV, newline="") as fh:
+        table = fit_table(list(csv.DictReader(fh)))
+    assert table in (ROOT / "docs" / "reproduction.md").read_text()
