@@ -1,6 +1,7 @@
-"""Running a sweep: launch every unfinished case through LAMMPS partitions (analysis.run.launch), follow
-the partitions' screen files, summarise each case as it finishes, record failed cases, relaunch the
-interrupted ones (docs/sweeps.md)."""
+"""Running a sweep: launch every unfinished case through LAMMPS partitions (analysis.run.launch) with the decks
+it started with (analysis.run.decks), follow the partitions' screen files, summarise each case as it finishes,
+record failed cases; after each launch, end the processes it left, check its cases against their done.json and
+relaunch the interrupted ones; stop on a signal or a full disk (docs/sweeps.md, docs/reliability.md)."""
 import ctypes
 import errno
 import os
