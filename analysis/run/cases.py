@@ -111,13 +111,14 @@ def _last_frame_step(path):
 
 def _series_end(data, step):
     """Bytes of a series CSV to keep before a resume from `step`: up to its first line that is not a whole row
-    (cut short by a kill while it was written, or garbled) or that lies past `step`. A repeated header stays."""
+    (cut short by a kill while it was written, or garbled) or that lies past `step`. A repeated header, blank
+    and comment lines stay (analysis.io.series.read_series skips them)."""
     lines = data.split(b"\n")
     keep = len(lines[0]) + 1
     width = len(lines[0].split(b","))
     for line in lines[1:-1]:                  # the text after the last newline is a cut row
         fields = line.split(b",")
-        if line != lines[0]:
+        if line != lines[0] and line.strip() and not line.startswith(b"#"):
             try:
                 if len(fields) != width or int(fields[0]) > step:
                     break

@@ -354,10 +354,12 @@ def test_a_resume_cuts_series_and_dump_back_to_its_checkpoint(tmp_path):
         "cut": (whole + "300,0.00", frames + _frame(300)[:60]),
         "garbled": (_series([0, 100])[:-8] + "200,0.0002,2e-07\n", _frame(0) + _frame(100)[:70] + _frame(200)),
         "repeated header": (_series([0, 100]) + _series([100, 200]), frames),
+        "blank line": (_series([0, 100]) + "\n" + _series([200])[len("step,gamma,sxy_top\n"):], frames),
     }
     expect = {"past": (whole, frames), "cut": (whole, frames),
               "garbled": (_series([0, 100])[:_series([0, 100]).rindex("100,")], _frame(0)),
-              "repeated header": (_series([0, 100]) + _series([100, 200]), frames)}
+              "repeated header": (_series([0, 100]) + _series([100, 200]), frames),
+              "blank line": (_series([0, 100]) + "\n" + _series([200])[len("step,gamma,sxy_top\n"):], frames)}
     for name, (csv_text, dump_text) in cases.items():
         d = tmp_path / name.replace(" ", "_")
         d.mkdir()
