@@ -277,7 +277,9 @@ def test_sigkill_of_a_rank_or_of_mpirun_mid_case(tmp_path, uninterrupted, victim
     results equal the uninterrupted run's; no process is left."""
     out = tmp_path / "sweep"
     proc, err = _start_and_wait_mid_shear(out)
-    mpirun = next(p for p in _children(proc.pid) if b"mpirun" in Path(f"/proc/{p}/cmdline").read_bytes())
+    # the launcher (mpirun, or MPIEXEC as CTest sets it: mpiexec) is the sweep's child whose children are the ranks
+    mpirun = next(p for p in _children(proc.pid)
+                  if any(b"lmp" in Path(f"/proc/{c}/cmdline").read_bytes() for c in _children(p)))
     os.kill(_children(mpirun)[0] if victim == "lmp" else mpirun, signal.SIGKILL)
     assert proc.wait(timeout=600) == 0
     err.seek(0)
