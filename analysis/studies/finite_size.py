@@ -79,7 +79,8 @@ def _at_grid_end(f):
 def fit_table(rows):
     """Markdown: for each series of 3 points or more (along N_x, then N_y), the three forms (p = 1, p = 2, p free)
     with sigma_inf (and its standard error at a fixed p), p, the rms residual relative to sigma_inf, and the
-    length for 1 % and 0.1 % ('–' where the form misses its points by more than that)."""
+    length for 1 % and 0.1 % ('–' where the form misses its points by more than that, or where a free exponent
+    goes through three points and leaves no residual to judge it by)."""
     lines = ["| α | μ | along | at | points | form | σ\\*_∞/E | p | rms residual | for 1 % | for 0.1 % |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for along in ("Nx", "Ny"):
@@ -96,8 +97,11 @@ def fit_table(rows):
                                  f"| – | – | – |")
                     continue
                 err = f" ± {f.err:.2g}" if f.err is not None and name != "a/L^p" else ""
-                # three parameters through three points: no residual is left to judge the form by
-                rms = "none left (3 points)" if name == "a/L^p" and len(ls) == 3 else f"{100 * f.rms:.2g} %"
-                lines.append(f"{head} {name} | {f.sigma_inf:.4g}{err} | {f.p:.3g} | {rms} | "
+                if name == "a/L^p" and len(ls) == 3:
+                    # three parameters through three points: no residual is left to judge the form by, so no
+                    # size is claimed from it
+                    lines.append(f"{head} {name} | {f.sigma_inf:.4g} | {f.p:.3g} | none left (3 points) | – | – |")
+                    continue
+                lines.append(f"{head} {name} | {f.sigma_inf:.4g}{err} | {f.p:.3g} | {100 * f.rms:.2g} % | "
                              f"{_fmt_size(f, TOLERANCES[0])} | {_fmt_size(f, TOLERANCES[1])} |")
     return "\n".join(lines) + "\n"
