@@ -17,7 +17,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     with open(args.csv, newline="") as fh:
         rows = list(csv.DictReader(fh))
-    missing = {"alpha", "mu", "Nx", "Ny", "v_core", "sigma_xy_star_over_E"} - set(rows[0] if rows else ())
+    missing = {"series", "alpha", "mu", "Nx", "Ny", "sigma_xy_star_over_E"} - set(rows[0] if rows else ())
     if missing:
         print(f"size-fit: {args.csv} lacks the column(s) {', '.join(sorted(missing))}", file=sys.stderr)
         return 2

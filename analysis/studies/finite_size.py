@@ -9,9 +9,9 @@ accuracy (docs/reproduction.md, "Finite size").
     size_for(f, tol)        L at which |a| L^-p = tol |sigma_inf|
     fit_table(rows)         the markdown table of every series of 3 points or more, three forms each
 
-Rows are dicts of the size-study CSV (docs/images/reproduction/size/): alpha, mu, Nx, Ny, v_core and
-sigma_xy_star_over_E. Only rows at the held dislocation speed take part (the v_core 0.26 rows are the rate
-check), and a sigma* within ten times the yield rule's absolute floor (the deck's yield_floor) is not resolved
+Rows are dicts of the size-study CSV (docs/images/reproduction/size/): series, alpha, mu, Nx, Ny and
+sigma_xy_star_over_E. Only the rows of the size series ('Nx', 'Ny') take part (the others check the rate at a
+size), and a sigma* within ten times the yield rule's absolute floor (the deck's yield_floor) is not resolved
 and left out.
 """
 from collections import namedtuple
@@ -21,19 +21,19 @@ import numpy as np
 from ..io.deck_reference import DECK, deck_variables
 
 Fit = namedtuple("Fit", "sigma_inf a p rms err")
-HELD_V_CORE = ("0.52", "–")          # the fast deck's v_d, and the paper study's rows (the same speed)
+SIZE_SERIES = ("Nx", "Ny")
 FREE_EXPONENTS = np.arange(0.05, 4.0005, 0.001)
 TOLERANCES = (0.01, 0.001)
 OTHER = {"Nx": "Ny", "Ny": "Nx"}
 
 
 def series(rows, along="Nx"):
-    """{(alpha, mu, other length): sorted [(L, sigma*)]} of the rows at the held speed, by the length along."""
+    """{(alpha, mu, other length): sorted [(L, sigma*)]} of the size series' rows, by the length along."""
     floor = 10 * float(deck_variables(DECK)["yield_floor"][0])
     out = {}
     for r in rows:
         sigma = float(r["sigma_xy_star_over_E"])
-        if r["v_core"] not in HELD_V_CORE or sigma <= floor:
+        if r["series"] not in SIZE_SERIES or sigma <= floor:
             continue
         key = (float(r["alpha"]), float(r["mu"]), int(r[OTHER[along]]))
         out.setdefault(key, {})[int(r[along])] = sigma

@@ -11,8 +11,8 @@ from analysis.studies.finite_size import fit, fit_table, free_fit, series, size_
 SIZE_CSV = ROOT / "docs" / "images" / "reproduction" / "size" / "size_study_2026-12-22.csv"
 
 
-def _row(nx, sigma, ny=60, v_core="0.52", alpha="0.93", mu="0"):
-    return {"alpha": alpha, "mu": mu, "Nx": str(nx), "Ny": str(ny), "v_core": v_core,
+def _row(nx, sigma, ny=60, series="Nx", alpha="0.93", mu="0"):
+    return {"series": series, "alpha": alpha, "mu": mu, "Nx": str(nx), "Ny": str(ny),
             "sigma_xy_star_over_E": repr(sigma)}
 
 
@@ -36,9 +36,9 @@ def test_the_wrong_form_shows_in_its_residual():
     assert fit(ls, sigmas, 2).rms > 0.01 > fit(ls, sigmas, 1).rms
 
 
-def test_series_keeps_the_held_speed_and_resolved_stresses():
-    rows = [_row(75, 1.4e-7), _row(150, 2.5e-6), _row(300, 2.9e-6), _row(300, 2.8e-6, v_core="0.26"),
-            _row(600, 3.0e-6), _row(150, 1.8e-5, v_core="–", alpha="0.95"), _row(300, 2.5e-6, ny=30)]
+def test_series_keeps_the_size_series_and_resolved_stresses():
+    rows = [_row(75, 1.4e-7), _row(150, 2.5e-6), _row(300, 2.9e-6), _row(300, 2.8e-6, series="v_core 0.26"),
+            _row(600, 3.0e-6), _row(150, 1.8e-5, alpha="0.95"), _row(300, 2.5e-6, ny=30, series="Ny")]
     got = series(rows, "Nx")
     # N_x = 75 is within ten times the deck's yield_floor (1e-7): not resolved; the v_core 0.26 row is a rate check
     assert got[(0.93, 0.0, 60)] == [(150, 2.5e-6), (300, 2.9e-6), (600, 3.0e-6)]
