@@ -180,7 +180,8 @@ def test_decks_edited_while_a_sweep_runs_do_not_reach_its_cases(tmp_path, monkey
     out = tmp_path / "sweep"
 
     def cases(mus):
-        cs = grid_cases(out, "tiny", alphas=[0.93], mus=mus, overrides={"rate": "0.1"})
+        # rate 0.02: a shear of seconds, so the second case is still running when the signal ends the sweep
+        cs = grid_cases(out, "tiny", alphas=[0.93], mus=mus, overrides={"rate": "0.02"})
         for c in cs:
             c["deck"] = str(inputs / Path(c["deck"]).relative_to(ROOT / "inputs"))
         return cs
