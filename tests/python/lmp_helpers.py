@@ -6,6 +6,7 @@ by CTest) or falls back to the bootstrap's locations.
 """
 import csv
 import math
+import os
 import re
 from pathlib import Path
 
@@ -161,3 +162,15 @@ def results_rows(path):
     the same cases, interrupted or not, must give equal ones."""
     with open(path, newline="") as fh:
         return {r["case"]: {k: v for k, v in r.items() if k not in DEPENDS_ON_RUN} for r in csv.DictReader(fh)}
+
+
+def processes_naming(text):
+    """pids of the processes (other than this one) whose command line contains text, e.g. a sweep's --out."""
+    found = []
+    for d in Path("/proc").iterdir():
+        try:
+            if d.name.isdigit() and int(d.name) != os.getpid() and text.encode() in (d / "cmdline").read_bytes():
+                found.append(int(d.name))
+        except OSError:
+            continue
+    return found

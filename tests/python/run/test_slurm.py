@@ -17,7 +17,7 @@ import time
 import pytest
 
 from analysis.run.lammps_run import ROOT, default_release, lmp_env, release_dirs
-from lmp_helpers import results_rows
+from lmp_helpers import processes_naming, results_rows
 
 pytestmark = pytest.mark.lammps
 
@@ -50,17 +50,6 @@ def job_state(env, job):
     out = subprocess.run(["scontrol", "show", "job", job], capture_output=True, text=True, env=env).stdout
     fields = dict(re.findall(r"(\w+)=(\S*)", out))
     return fields.get("JobState"), fields
-
-
-def processes_naming(text):
-    found = []
-    for d in os.listdir("/proc"):
-        try:
-            if d.isdigit() and text.encode() in open(f"/proc/{d}/cmdline", "rb").read():
-                found.append(int(d))
-        except OSError:
-            continue
-    return found
 
 
 def test_the_job_script_is_the_documented_one():

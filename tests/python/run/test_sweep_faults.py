@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from lmp_helpers import results_rows
+from lmp_helpers import processes_naming, results_rows
 
 from analysis.io.files import ROOT
 from analysis.run.lammps_run import run_case
@@ -419,17 +419,6 @@ def test_a_full_disk_stops_the_sweep_and_the_resume_completes(small_disk, uninte
     assert results_rows(out / "results.csv") == uninterrupted[0]
 
 
-def _processes_naming(text):
-    found = []
-    for d in Path("/proc").iterdir():
-        try:
-            if d.name.isdigit() and int(d.name) != os.getpid() and text.encode() in (d / "cmdline").read_bytes():
-                found.append(int(d.name))
-        except OSError:
-            continue
-    return found
-
-
 @pytest.mark.lammps
 def test_sigkill_of_the_sweep_mid_summary(tmp_path, uninterrupted):
     """SIGKILL of the sweep's process while it summarises its finished cases (after the launch: on 2 cores the
@@ -454,9 +443,9 @@ def test_sigkill_of_the_sweep_mid_summary(tmp_path, uninterrupted):
         shutil.rmtree(out)           # the summaries were done before the kill: again
     assert unsummarized, "the kill never came before the summaries were written"
     t0 = time.time()
-    while _processes_naming(str(out)) and time.time() - t0 < 10:
+    while processes_naming(str(out)) and time.time() - t0 < 10:
         time.sleep(0.05)
-    assert _processes_naming(str(out)) == [], "a summary worker outlived the sweep"
+    assert processes_naming(str(out)) == [], "a summary worker outlived the sweep"
     for c in set(KILL_CASES) - set(unsummarized):
         json.loads((out / c / "summary.json").read_text())
     resumed = subprocess.run(_sweep("run", *KILL_SWEEP, "--out", out), cwd=str(ROOT), capture_output=True,
