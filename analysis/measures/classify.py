@@ -10,11 +10,15 @@ class_strain says where):
               (analysis.measures.defects, analysis.measures.defect_trace), an integer with no noise: elastic strain does not
               change it
   ratio       v_d / (N_x v_w) of the core from the first drop on (analysis.measures.glide): 1 where the one
-              dislocation carries the whole plastic strain, ~0 where the core sticks
+              dislocation carries the whole plastic strain, ~0 where the core sticks; without a first drop,
+              over the shear's last WINDOW_PERIODS Peierls periods
 
-  breakage   if excess_max > EXCESS_THRESHOLD, or the ratio is off 1 by more than GLIDE_RATIO_TOL;
-  glide      otherwise, if the shear stress had a first drop (analysis.measures.yield_point);
-  no-yield   otherwise (intact crystal, no drop within the sheared strain).
+  breakage   if excess_max > EXCESS_THRESHOLD, or after a first drop the ratio is off 1 by more than
+             GLIDE_RATIO_TOL;
+  glide      otherwise, if the shear stress had a first drop (analysis.measures.yield_point), or if without one
+             the core glides at the ratio 1 (within GLIDE_RATIO_TOL): a Peierls stress below the rule's floor,
+             the dislocation gliding from the first periods on (alpha 0.99 at mu <= 3e-3, docs/analysis.md);
+  no-yield   otherwise (intact crystal, no drop within the sheared strain, the core pinned or absent).
 
 Both thresholds come from the 25 clear glide cases of the paper-size grid (mu <= 0.01, every alpha;
 docs/reproduction.md): their largest excess in any frame is 0, and their ratio is 1.005-1.007 with a spread
@@ -42,7 +46,7 @@ from ..io.dump import last_frame
 from ..io.series import read_series, wall_mean
 from .coordination import value_at_strain, zbar_deviation, zbar_trace
 from .defect_trace import COUNTS, counts_of, defect_trace
-from .glide import glide_measures
+from .glide import WINDOW_PERIODS, glide_measures, peierls_strain
 from .hexatic import psi6_summary
 
 CLASS_GLIDE, CLASS_BREAK, CLASS_NOYIELD = "glide", "breakage", "no-yield"
@@ -54,11 +58,12 @@ GLIDE_RATIO_TOL = 0.13    # |v_d/(N_x v_w) - 1| of glide: the clear glide cases'
 
 
 def classify_excess(excess, has_yield, ratio=None, threshold=EXCESS_THRESHOLD, ratio_tol=GLIDE_RATIO_TOL):
-    """glide / breakage / no-yield from the defects the shear made and, after a first drop, the core's
-    v_d/(N_x v_w) (None: not measured; module docstring)."""
-    if excess > threshold or (has_yield and ratio is not None and abs(ratio - 1.0) > ratio_tol):
+    """glide / breakage / no-yield from the defects the shear made and the core's v_d/(N_x v_w): after the
+    first drop where there is one, else over the shear's last window (None: not measured; module docstring)."""
+    gliding = ratio is not None and abs(ratio - 1.0) <= ratio_tol
+    if excess > threshold or (has_yield and ratio is not None and not gliding):
         return CLASS_BREAK
-    return CLASS_GLIDE if has_yield else CLASS_NOYIELD
+    return CLASS_GLIDE if (has_yield or gliding) else CLASS_NOYIELD
 
 
 def defect_class(counts, has_yield, at=REFERENCE_STRAIN, ratio=None):
@@ -81,12 +86,18 @@ def defect_class(counts, has_yield, at=REFERENCE_STRAIN, ratio=None):
 
 
 def core_kinematics(series, yield_index, Nx, Ny, b, until=REFERENCE_STRAIN):
-    """analysis.measures.glide.glide_measures of the core track from the first drop to strain `until` (None with the
-    reason where it cannot be measured)."""
+    """analysis.measures.glide.glide_measures of the core track from the first drop (yield_index; None: from
+    WINDOW_PERIODS Peierls periods before the end) to strain `until` (None with the reason where it cannot be
+    measured)."""
     g = np.asarray(series["gamma"], float)
     keep = g <= until
     if "core_x" not in series.dtype.names:
         return None, "no core_x column"
+    if not keep.any():
+        return None, "no shear sample"
+    if yield_index is None:
+        last = g[keep][-1]
+        yield_index = int(np.searchsorted(g[keep], last - WINDOW_PERIODS * peierls_strain(Nx, Ny)))
     return glide_measures(g[keep], np.asarray(series["core_x"], float)[keep], yield_index, Nx, Ny, b)
 
 
@@ -111,8 +122,8 @@ def classify_series(gamma, zbar, has_yield, per_column=1.0, psi6_drop=None, **th
 
 def classify_case(case_dir, has_yield, yield_index=None, **thresholds):
     """Classification block of a finished case: the class from the defects (defect_class) with the frame it
-    was read at, the core's kinematics from the first drop (yield_index, a shear.csv row) to the reference
-    strain, the defect counts per frame, and the former rule's measures and verdict (class_dz_psi6): D_Z, D_psi,
+    was read at, the core's kinematics from the first drop (yield_index, a shear.csv row; None: over the last
+    window, core_kinematics) to the reference strain, the defect counts per frame, and the former rule's measures and verdict (class_dz_psi6): D_Z, D_psi,
     psi6 of the relaxed and last frames, Zbar at gamma ~ 0.13 and at the end (from zbar_trace). has_yield:
     whether the yield rule found a first drop (analysis.measures.yield_point)."""
     cdir = Path(case_dir)
@@ -137,8 +148,7 @@ def classify_case(case_dir, has_yield, yield_index=None, **thresholds):
     old = classify_series(zg, zz, has_yield, per_column, psi6_drop, **th)
     counts = counts_of(defect_trace(cdir))
     shear = read_series(cdir / "shear.csv")
-    kin, why = (None, "no first drop") if yield_index is None or nx is None else \
-        core_kinematics(shear, yield_index, nx, ny, spacing)
+    kin, why = (None, "no relaxed frame") if nx is None else core_kinematics(shear, yield_index, nx, ny, spacing)
     out = defect_class(counts, has_yield, ratio=kin["ratio"] if kin else None)
     sxy_max = float(np.max(wall_mean(shear)[0])) if len(shear) else None
     out.update({k: v for k, v in old.items() if k != "class"})

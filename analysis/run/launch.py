@@ -1,5 +1,5 @@
-"""One launch of a sweep: the uloop driver and per-case include files (write_driver), the partition layout,
-and the launcher's command line (launch_command)."""
+"""One launch of a sweep: the order of its cases (longest_first), the uloop driver and per-case include files
+(write_driver), the partition layout, and the launcher's command line (launch_command)."""
 import os
 import re
 import shlex
@@ -18,6 +18,32 @@ def deck_index_variables(inputs):
     for f in sorted(Path(inputs).rglob("*.lmp")):
         names.update(INDEX_RE.findall(f.read_text()))
     return names
+
+
+def shear_cost_bound(variables):
+    """The most a case's shear can cost, up to a factor common to a grid: particles (Nx (Ny + 1)) times the
+    shear's steps to its strain cap (a rate-stepped pass: its approach at approach_rate, the rest at rate),
+    in units of the timestep. None where a variable is not a number or not set (a rate from the deck's rule)."""
+    try:
+        nx, ny = float(variables["Nx"]), float(variables["Ny"])
+        cap, rate = float(variables["strain"]), float(variables["rate"])
+        approach = min(float(variables.get("approach_strain", 0.0)), cap)
+        fast = float(variables.get("approach_rate", rate))
+    except (KeyError, TypeError, ValueError):
+        return None
+    if min(nx, ny + 1, rate, fast) <= 0:
+        return None
+    return nx * (ny + 1) * (approach / fast + (cap - approach) / rate)
+
+
+def longest_first(cases):
+    """The cases in the order a launch hands them to its partitions: the dearest shear_cost_bound first, so
+    that no partition is left with a long case while the others have run out (the uloop driver gives each
+    partition the next case when it is free); ties and every case where one has no bound keep their order."""
+    bounds = [shear_cost_bound(c.get("variables", {})) for c in cases]
+    if any(b is None for b in bounds):
+        return list(cases)
+    return [c for _, c in sorted(zip(bounds, cases), key=lambda bc: -bc[0])]
 
 
 def _lmp_value(v):

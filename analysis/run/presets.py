@@ -78,11 +78,15 @@ STEPPED_RELAX_TOL_KE = 1e-6
 # its small-mu regimes keep the deck's own bound (inputs/in.dislocation.lmp), not validated at 1e-6 there
 DECK_RELAX_TOL_KE = 1e-7
 # ... and stop STEPPED_POST_YIELD after the first drop (nothing reads the rows after it: the class there is
-# glide with a margin of 10x on the classifier's thresholds), and at strain 0.003 where none comes at
-# mu <= 3e-3 (1.7x the latest first drop there, 0.0018; 24 Peierls periods): the same sigma*, gamma* and class
-# as 'paper' by construction, the series a prefix of its (docs/notebook/2026-12-accuracy-vs-cost.md 5.20)
-STEPPED_NO_YIELD_CAP = 0.003
-STEPPED_SMALL_MU_REGIMES = ((3e-3, SMALL_MU_RATE, STEPPED_NO_YIELD_CAP),) + SMALL_MU_REGIMES[1:]
+# glide with a margin of 10x on the classifier's thresholds), and where none comes at 1.7x the latest first
+# drop of the regime on the grid: 0.0018 at mu <= 1e-3 (0.00105; 14 Peierls periods, so the classifier's window
+# of 10 reads the glide of a core below the floor) and 0.003 at mu = 3e-3 (0.0018; 24 periods): the same
+# sigma*, gamma* and class as 'paper' by construction, the series a prefix of its (docs/notebook/
+# 2026-12-accuracy-vs-cost.md 5.20, docs/notebook/2026-12-22-grid-levers.md). At mu = 3e-3 the rate is
+# CROSSOVER_RATE: the first drop +0.26 ... +0.59 % above 1e-3/s on the grid's five alphas (the notebook page).
+STEPPED_NO_YIELD_CAPS = (0.0018, 0.003)
+STEPPED_SMALL_MU_REGIMES = ((1e-3, SMALL_MU_RATE, STEPPED_NO_YIELD_CAPS[0]),
+                            (3e-3, CROSSOVER_RATE, STEPPED_NO_YIELD_CAPS[1])) + SMALL_MU_REGIMES[1:]
 # a drag on the bulk (relax_damp, 1/s) from relax_damp_from steps into the relaxation on: the core has formed
 # by then (within 1000 steps at alpha 0.93, mu 0.1) and what is left is the walls' breathing mode, which the
 # drag removes; the rule then ends the relaxation at the deck's relax_min (10000) instead of 12 000-69 000
@@ -177,7 +181,8 @@ PRESETS = {
     # STEPPED_RELAX_TOL_KE. The small-mu regimes are those of
     # 'paper' (one pass, the deck's undamped relaxation, its bound and its sampling: tests/python/studies/test_second_pass.py;
     # the drag moved one of ten small-mu cases by -8 %, docs/notebook/2026-12-accuracy-vs-cost.md 5.17), but for where
-    # the shear stops (STEPPED_POST_YIELD after the first drop, STEPPED_NO_YIELD_CAP without one).
+    # the shear stops (STEPPED_POST_YIELD after the first drop, STEPPED_NO_YIELD_CAPS without one) and the
+    # rate at mu = 3e-3 (CROSSOVER_RATE).
     "paper-stepped": dict(
         deck=lambda: DECK_FAST,
         variables=dict(Nx=150, Ny=60, relax_stop="converged", relax_steps=1000000, relax_tol_ke=STEPPED_RELAX_TOL_KE,

@@ -18,7 +18,7 @@ from ..io.files import read_json, write_json_atomic, write_text_atomic
 from .cases import is_finished, missing_data, prepare_case
 from .decks import materialize, taken
 from .lammps_run import lmp_env
-from .launch import layout, launch_command, write_driver
+from .launch import layout, launch_command, longest_first, write_driver
 
 
 class SweepInterrupted(RuntimeError):
@@ -279,7 +279,7 @@ def _run_cases(cases, nprocs, partitions, work, poll, progress, max_launches, lo
                 raise _disk_full(out_root)
             # one launch runs one copy of the decks: the cases of another (started before inputs/ was edited
             # and resumed now) go in a launch of their own
-            todo = [c for c in todo if decks[c["name"]] == decks[todo[0]["name"]]]
+            todo = longest_first([c for c in todo if decks[c["name"]] == decks[todo[0]["name"]]])
             k, m = layout(nprocs, partitions, len(todo))
             launch = [(c, prepare_case(c, log=log, decks=decks[c["name"]])) for c in todo]
             for f in list(work.glob("screen.partition.*")) + list(work.glob("log.partition.*")) + \

@@ -105,7 +105,7 @@ def case_result(case_dir):
     yp = find_yield(s["gamma"], sxy, syy, **rule)
     return {"steps": done.get("shear_steps"), "samples": len(s), "yield": yp, "rule": rule,
             "max_sxy": float(sxy.max()) if len(sxy) else float("nan"),
-            "class": classify_case(case_dir, yp is not None)["class"]}
+            "class": classify_case(case_dir, yp is not None, yp.index if yp else None)["class"]}
 
 
 def table(out, csv_path=None, alphas=ALPHAS, mus=MUS, rates=RATES):

@@ -55,7 +55,7 @@ def test_friction_extremes_run_finite(tmp_path):
 
 
 def test_fast_shear_stays_finite_and_says_it_is_not_quasi_static(tmp_path):
-    proc = run_case(tmp_path, alpha=0.93, mu=0.1, **dict(SMALL, rate=20.0, strain=0.05))
+    run_case(tmp_path, alpha=0.93, mu=0.1, **dict(SMALL, rate=20.0, strain=0.05))
     check_finite_and_complete(tmp_path, 16, 8)
     info = json.loads((tmp_path / "done.json").read_text())
     assert info["inertial_number"] > 1e-3

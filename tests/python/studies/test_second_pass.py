@@ -15,9 +15,10 @@ from analysis.run.lammps_run import ROOT
 from lmp_helpers import deck_defaults, run_lammps
 from analysis.io.series import read_series, wall_mean
 from analysis.run.cases import PASS2_DIR, restart_step
-from analysis.run.presets import (DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, STEPPED_BREAKAGE_KAPPA,
+from analysis.run.presets import (CROSSOVER_RATE, DECK_RELAX_TOL_KE, FAST_DECK_SAMPLES, PRESETS, SMALL_MU_RATE,
+                                    STEPPED_BREAKAGE_KAPPA,
                                     STEPPED_BREAKAGE_KAPPA_MAX, STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE,
-                                    SMALL_MU_POST_YIELD, STEPPED_NO_YIELD_CAP, STEPPED_POST_YIELD,
+                                    SMALL_MU_POST_YIELD, STEPPED_NO_YIELD_CAPS, STEPPED_POST_YIELD,
                                     STEPPED_BREAKAGE_RATE, STEPPED_FAST_RATE, STEPPED_GLIDE_POST_YIELD, STEPPED_KAPPA,
                                     STEPPED_RELAX_DAMP, STEPPED_RELAX_DAMP_FROM, STEPPED_RELAX_TOL_KE,
                                     STEPPED_SLOW_RATE, grid_cases, make_case)
@@ -139,20 +140,24 @@ def same_value(a, b):
 def test_paper_stepped_small_mu_cases_are_those_of_paper(tmp_path):
     """At mu <= 0.01 paper-stepped runs the 'paper' preset's case up to its first drop: every deck variable
     the same (a variable that one of them leaves unset has the deck's default), so also its sampling and
-    undamped relaxation, but for where the shear stops: STEPPED_POST_YIELD after the first drop, and strain
-    STEPPED_NO_YIELD_CAP without one at mu <= 3e-3 (both earlier than paper's)."""
+    undamped relaxation, but for where the shear stops: STEPPED_POST_YIELD after the first drop, and the
+    strains STEPPED_NO_YIELD_CAPS without one at mu <= 1e-3 and 3e-3 (all earlier than paper's), and for the
+    rate at mu = 3e-3: CROSSOVER_RATE, as at mu = 0.01."""
     defaults = deck_defaults()
+    caps = {0.0: STEPPED_NO_YIELD_CAPS[0], 1e-4: STEPPED_NO_YIELD_CAPS[0], 1e-3: STEPPED_NO_YIELD_CAPS[0],
+            3e-3: STEPPED_NO_YIELD_CAPS[1]}
     for mu in (0.0, 1e-4, 1e-3, 3e-3, 0.01):
         a = make_case(tmp_path / "a", 0.95, mu, "paper")["variables"]
         b = make_case(tmp_path / "b", 0.95, mu, "paper-stepped")["variables"]
         for k in sorted(set(a) | set(b)):
-            if k not in ("post_yield", "strain"):
+            if k not in ("post_yield", "strain", "rate"):
                 assert same_value(a.get(k, defaults[k]), b.get(k, defaults[k])), (mu, k, a.get(k), b.get(k))
         assert float(b["post_yield"]) == STEPPED_POST_YIELD < float(a["post_yield"]) == SMALL_MU_POST_YIELD
-        cap = STEPPED_NO_YIELD_CAP if mu <= 3e-3 else float(a["strain"])
-        assert float(b["strain"]) == cap <= float(a["strain"])
+        assert float(b["strain"]) == caps.get(mu, float(a["strain"])) <= float(a["strain"])
+        assert float(b["rate"]) == (CROSSOVER_RATE if mu == 3e-3 else float(a["rate"]))
+    assert float(make_case(tmp_path / "a", 0.95, 3e-3, "paper")["variables"]["rate"]) == SMALL_MU_RATE
     assert defaults["peierls_samples"] == str(FAST_DECK_SAMPLES)
-    assert STEPPED_NO_YIELD_CAP == 0.003
+    assert STEPPED_NO_YIELD_CAPS == (0.0018, 0.003)
 
 
 def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_path):
