@@ -103,6 +103,7 @@ add_library(dislocationplugin MODULE
   lammps_plugin/fix_nve_sphere_2d.cpp
   lammps_plugin/fix_move_ramp.cpp
   lammps_plugin/fix_yield_drop.cpp
+  lammps_plugin/fix_yield_peak.cpp
   lammps_plugin/compute_coord_mean.cpp
   lammps_plugin/compute_dislocation_core.cpp
   lammps_plugin/dislocation_core_rule.cpp

@@ -22,6 +22,7 @@
 #include "fix_nve_sphere_2d.h"
 #include "fix_stress_wall_store.h"
 #include "fix_yield_drop.h"
+#include "fix_yield_peak.h"
 #include "pair_granular_hmt.h"
 
 using namespace LAMMPS_NS;
@@ -101,6 +102,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       (void *) &fix_creator<FixNVESphere2D>);
   add(reg, lmp, handle, "fix", "yield/drop", "the decks' yield stop rule, its state kept in restart files",
       (void *) &fix_creator<FixYieldDrop>);
+  add(reg, lmp, handle, "fix", "yield/peak", "the decks' glide-peak stop: a maximum that stood a span of strain",
+      (void *) &fix_creator<FixYieldPeak>);
   add(reg, lmp, handle, "fix", "STRESS/WALL/STORE", "internal: wall forces for compute stress/wall",
       (void *) &fix_creator<FixStressWallStore>);
   add(reg, lmp, handle, "compute", "coord/mean", "contacts per particle and their group mean",

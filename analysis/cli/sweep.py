@@ -55,7 +55,7 @@ def parse_second_pass(items, preset):
         if not ((rate == DECK_RATE or (math.isfinite(rate) and rate > 0)) and 0 <= kappa < 1):
             raise SystemExit(f"--second-pass {it!r}: needs RATE > 0 and 0 <= KAPPA < 1")
         # the class's own pass-2 length stays (a glide pass 2 runs on to resolve the glide peak)
-        kept = {k: v for k, v in classes.get(cls, {}).items() if k == "post_yield"}
+        kept = {k: v for k, v in classes.get(cls, {}).items() if k in ("post_yield", "shear_stop")}
         classes[cls] = dict(rate=rate, kappa=kappa, **kept)
     return dict(spec, classes=classes)
 

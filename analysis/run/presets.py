@@ -67,10 +67,13 @@ FAST_DECK_SAMPLES = 25
 # 2026-12-accuracy-vs-cost.md §5.14); about 10 series rows at 0.02/s
 STEPPED_POST_YIELD = 5e-5
 # ... but a glide case's pass 2 runs on to resolve its headline event, the glide peak (analysis.measures.yield_point.glide_peak:
-# a maximum that stands for 10 Peierls periods, 1.3e-3 of strain at the paper's size): at 0.02/s it came up to
-# 7.7e-3 after the first drop on the 19 glide cases at mu >= 0.03 (docs/reproduction.md, "The yield point");
+# a maximum that stands for 10 Peierls periods, 1.3e-3 of strain at the paper's size), and stops where it has
+# (shear_stop peak, fix yield/peak: the series up to there gives the same glide peak by construction,
+# tests/python/decks/test_peak_stop_rule.py): it came up to 7.7e-3 after the first drop on the 19 glide cases
+# at mu >= 0.03 (docs/reproduction.md, "The yield point"); against going on 0.01 past the first drop, the stop
+# saves 47 % of the glide passes' steps after the turn on the grid (docs/notebook/2026-12-22-grid-levers.md);
 # the pass is still capped 0.01 past the fast first drop (second_pass.stepped_pass)
-STEPPED_GLIDE_POST_YIELD = 0.01
+STEPPED_GLIDE_STOP = "peak"
 # the relaxation's kinetic-energy bound: 10x the deck's 1e-7, 18-43 % fewer relaxation steps, sigma*_xy within
 # 0.16 % (glide) and 0.35 % (breakage) of the 1e-7 preset's on nine cases; 1e-5 put alpha 0.95, mu 0.05 at
 # +1.47 % (docs/notebook/2026-12-accuracy-vs-cost.md 5.12, 5.14)
@@ -192,7 +195,7 @@ PRESETS = {
         regimes=small_mu_regimes(STEPPED_SMALL_MU_REGIMES, STEPPED_POST_YIELD, relax_tol_ke=DECK_RELAX_TOL_KE,
                                  relax_damp=0, relax_damp_from=0, peierls_samples=FAST_DECK_SAMPLES),
         second_pass=dict(classes={"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA,
-                                                post_yield=STEPPED_GLIDE_POST_YIELD),
+                                                shear_stop=STEPPED_GLIDE_STOP),
                                   "breakage": dict(rate=STEPPED_BREAKAGE_RATE, kappa=STEPPED_BREAKAGE_KAPPA,
                                                    kappa_max=STEPPED_BREAKAGE_KAPPA_MAX,
                                                    kappa_per_departure=STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE)},

@@ -28,14 +28,16 @@ class SecondPassError(RuntimeError):
 
 
 
-def stepped_pass(fast_rate, gamma_fast, slow, kappa, restart_file, resume="relaxed", settle=0.0, post_yield="5e-4"):
+def stepped_pass(fast_rate, gamma_fast, slow, kappa, restart_file, resume="relaxed", settle=0.0, post_yield="5e-4",
+                 shear_stop="yield"):
     """Deck variables of a rate-stepped pass after a fast pass whose first drop came at strain gamma_fast:
-    fast_rate up to kappa*gamma_fast, then `slow` until its own first drop (post_yield past it, capped 0.01
-    past gamma_fast), looked for from `settle` seconds after the turn on. resume 'relaxed': from the fast
+    fast_rate up to kappa*gamma_fast, then `slow` until its own first drop (post_yield past it; with shear_stop
+    'peak' until the glide peak after it has stood its window; capped 0.01 past gamma_fast), looked for from
+    `settle` seconds after the turn on. resume 'relaxed': from the fast
     pass's relaxed crystal (restart_file = its relaxed.restart); 'yes': from a checkpoint of the fast shear
     itself, before the turn."""
     return dict(rate=fmt_num(slow), approach_rate=f"{float(fast_rate):.6g}", approach_settle=fmt_num(settle),
-                approach_strain=f"{kappa * gamma_fast:.6g}", shear_stop="yield", post_yield=str(post_yield),
+                approach_strain=f"{kappa * gamma_fast:.6g}", shear_stop=shear_stop, post_yield=str(post_yield),
                 strain=f"{gamma_fast + 0.01:.6g}", resume=resume, restart_file=str(restart_file))
 
 
@@ -120,7 +122,8 @@ def second_pass_case(case):
         series = read_series(cdir / "shear.csv")
         kappa = kappa_of_case(series, per_class, y["gamma"])
         stepped = stepped_pass(fast, y["gamma"], slow, kappa, cdir / "relaxed.restart", settle=spec["settle"],
-                               post_yield=fmt_num(per_class.get("post_yield", spec["post_yield"])))
+                               post_yield=fmt_num(per_class.get("post_yield", spec["post_yield"])),
+                               shear_stop=per_class.get("shear_stop", "yield"))
         approach = float(stepped["approach_strain"])
         if approach < 0.5 * (2.0 * fast + slow) * ramp:
             # too early a first drop for the start ramp and the turn: the whole shear at the slow rate

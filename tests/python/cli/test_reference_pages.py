@@ -43,7 +43,7 @@ def test_the_checks_are_read_from_check_params():
 def test_every_preset_and_command_is_listed():
     presets = (ref.DOCS / "presets.md").read_text(encoding="utf-8")
     assert all(f"## `{name}`" in presets for name in PRESETS)
-    assert "`post_yield=0.01`" in presets                        # the glide pass 2 of paper-stepped
+    assert "`shear_stop=peak`" in presets                        # the glide pass 2 of paper-stepped
     cli = (ref.DOCS / "cli.md").read_text(encoding="utf-8")
     assert all(f"## `{name}`" in cli for name in COMMANDS)
 

@@ -62,6 +62,7 @@ variable gamma equal v_g
 variable sxy_top equal "{lmp_expr} + {offset}"
 variable sxy_bot equal "{lmp_expr} - {offset}"
 variable out_every index {OUT_EVERY}
+variable shear_stop index yield
 variable yield_drop index {RULE['drop_frac']}
 variable yield_floor index {RULE['abs_threshold']}
 variable peierls_strain equal {PEIERLS}

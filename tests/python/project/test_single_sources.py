@@ -14,6 +14,8 @@
     the deck's relaxation bound  inputs/in.dislocation.lmp (relax_tol_ke), analysis/run/presets.py
                                  (DECK_RELAX_TOL_KE, which paper-stepped's small-mu regimes keep)
     the deck's relax_min         inputs/in.dislocation.lmp; paper-stepped keeps it and starts its drag before it
+    the glide peak's window      analysis/measures/glide.py (WINDOW_PERIODS, the definition), inputs/include/
+                                 yield_stop.lmp (the deck's glide-peak stop, shear_stop peak)
 """
 import re
 
@@ -142,3 +144,9 @@ def test_the_stepped_drag_starts_before_the_decks_relax_min():
     from lmp_helpers import deck_defaults
     assert "relax_min" not in PRESETS["paper-stepped"]["variables"]
     assert 0 < STEPPED_RELAX_DAMP_FROM < int(deck_defaults()["relax_min"])
+
+
+def test_the_glide_peaks_window_has_one_source():
+    from analysis.measures.glide import WINDOW_PERIODS
+    m = re.search(r"^variable peak_window_periods\s+equal\s+(\S+)", (ROOT / "inputs" / "include" / "yield_stop.lmp").read_text(), re.M)
+    assert m and float(m[1]) == WINDOW_PERIODS

@@ -19,7 +19,7 @@ from analysis.run.presets import (CROSSOVER_RATE, DECK_RELAX_TOL_KE, FAST_DECK_S
                                     STEPPED_BREAKAGE_KAPPA,
                                     STEPPED_BREAKAGE_KAPPA_MAX, STEPPED_BREAKAGE_KAPPA_PER_DEPARTURE,
                                     SMALL_MU_POST_YIELD, STEPPED_NO_YIELD_CAPS, STEPPED_POST_YIELD,
-                                    STEPPED_BREAKAGE_RATE, STEPPED_FAST_RATE, STEPPED_GLIDE_POST_YIELD, STEPPED_KAPPA,
+                                    STEPPED_BREAKAGE_RATE, STEPPED_FAST_RATE, STEPPED_GLIDE_STOP, STEPPED_KAPPA,
                                     STEPPED_RELAX_DAMP, STEPPED_RELAX_DAMP_FROM, STEPPED_RELAX_TOL_KE,
                                     STEPPED_SLOW_RATE, grid_cases, make_case)
 from analysis.results.sweep import read_results
@@ -177,7 +177,7 @@ def test_paper_stepped_gives_a_second_pass_at_mu_above_the_small_mu_regimes(tmp_
             assert float(v["relax_damp"]) == STEPPED_RELAX_DAMP
             assert int(v["relax_damp_from"]) == STEPPED_RELAX_DAMP_FROM
             assert c["second_pass"]["classes"] == {"glide": dict(rate=STEPPED_SLOW_RATE, kappa=STEPPED_KAPPA,
-                                                                 post_yield=STEPPED_GLIDE_POST_YIELD),
+                                                                 shear_stop=STEPPED_GLIDE_STOP),
                                                    "breakage": dict(rate=STEPPED_BREAKAGE_RATE,
                                                                     kappa=STEPPED_BREAKAGE_KAPPA,
                                                                     kappa_max=STEPPED_BREAKAGE_KAPPA_MAX,
@@ -274,7 +274,7 @@ def test_second_pass_option_changes_only_the_named_class():
     assert parse_second_pass(None, "paper-stepped") is None
     # a new rate and kappa keep the class's own pass-2 length (a glide pass 2 resolves the glide peak)
     assert parse_second_pass(["glide=0.01:0.5"], "paper-stepped")["classes"]["glide"] == dict(
-        rate=0.01, kappa=0.5, post_yield=STEPPED_GLIDE_POST_YIELD)
+        rate=0.01, kappa=0.5, shear_stop=STEPPED_GLIDE_STOP)
     with pytest.raises(SystemExit, match="has no second pass"):
         parse_second_pass(["glide=0.02:0.7"], "paper")
 
