@@ -160,7 +160,8 @@ def cmd_aggregate(args):
 
 
 def cmd_figures(args):
-    written = make_all(Path(args.out), Path(args.csv) if args.csv else None)
+    written = make_all(Path(args.out), Path(args.csv) if args.csv else None,
+                       warn=lambda m: print(m, file=sys.stderr))
     for p in written:
         print(p)
     return 0
@@ -253,7 +254,8 @@ def main(argv=None):
 
     p = sub.add_parser("figures", help="Figs. 2b, 3a-b, 4a-c, mu_c(alpha) as PNG")
     common(p, with_run=False)
-    p.add_argument("--csv", default=None)
+    p.add_argument("--csv", default=None, help="results file (default OUT/results.csv); Fig. 4 and mu_c need it "
+                   "alone, the others also the cases' directories in OUT")
     p.set_defaults(func=cmd_figures)
 
     p = sub.add_parser("muc", help="bracket mu_c(alpha) by bisection (one case per evaluation)")

@@ -221,14 +221,26 @@ def plot_no_yield(out, rows, png):
     return png
 
 
-def make_all(out, csv_path=None):
+def missing_cases(out, rows):
+    """The cases of rows without a directory under out: the figures drawn from the series need every one."""
+    return [r["case"] for r in rows if not (Path(out) / r["case"]).is_dir()]
+
+
+def make_all(out, csv_path=None, warn=print):
+    """Every figure of the sweep in out/figures; the ones drawn from the cases' series (Figs. 2b, 3, no_yield)
+    only where every case of the CSV has its directory in out (Fig. 4 and mu_c need the CSV alone)."""
     out = Path(out)
     rows = _rows(out, csv_path)
     fdir = out / "figures"
     fdir.mkdir(parents=True, exist_ok=True)
-    written = [plot_fig2b(out, rows, fdir / "fig2b_zbar.png"),
-               plot_fig3(out, rows, fdir / "fig3_alpha0.93.png"),
-               plot_fig4(out, rows, fdir / "fig4_yield.png"),
-               plot_muc(out, rows, fdir / "muc_vs_alpha.png"),
-               plot_no_yield(out, rows, fdir / "no_yield.png")]
+    missing = missing_cases(out, rows)
+    written = [plot_fig4(out, rows, fdir / "fig4_yield.png"), plot_muc(out, rows, fdir / "muc_vs_alpha.png")]
+    if missing:
+        warn(f"figures: {len(missing)} of the CSV's {len(rows)} cases have no directory in {out} (the first: "
+             f"{missing[0]}); fig2b_zbar.png, fig3_alpha0.93.png and no_yield.png are drawn from the cases' "
+             "series and were not drawn")
+    else:
+        written += [plot_fig2b(out, rows, fdir / "fig2b_zbar.png"),
+                    plot_fig3(out, rows, fdir / "fig3_alpha0.93.png"),
+                    plot_no_yield(out, rows, fdir / "no_yield.png")]
     return [p for p in written if p is not None]

@@ -574,3 +574,14 @@ def test_map_in_processes(workers):
     assert [type(e).__name__ if e else None for _, e in out] == [None] * 3 + ["ValueError"] + [None] * 2
     pids = {r[1] for r, _ in out if r}
     assert (pids == {os.getpid()}) == (workers == 1)
+
+
+def test_figures_from_a_csv_alone(tmp_path):
+    """Fig. 4 and mu_c need the CSV alone; the series figures are skipped, with a message, without case directories."""
+    csv_path = ROOT / "docs" / "images" / "levers" / "stepped_grid65_2026-12-22_1652.csv"
+    proc = cli("figures", "--out", tmp_path / "out", "--csv", csv_path)
+    assert proc.returncode == 0, proc.stderr
+    assert {Path(x).name for x in proc.stdout.split()} == {"fig4_yield.png", "muc_vs_alpha.png"}
+    assert "65 of the CSV's 65 cases have no directory" in proc.stderr and "a0.91_mu0" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert (tmp_path / "out" / "figures" / "fig4_yield.png").read_bytes()[:8] == PNG_MAGIC
