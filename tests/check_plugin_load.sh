@@ -3,7 +3,7 @@
 set -euo pipefail
 out=$(printf 'plugin load %s\nplugin list\n' "$DISLOCATION_PLUGIN" | "$LMP_BINARY" -log none -echo none)
 styles=("fix style plugin dislocation/lattice" "fix style plugin STRESS/WALL/STORE" "fix style plugin nve/sphere/2d"
-        "fix style plugin move/ramp" "fix style plugin yield/drop"
+        "fix style plugin move/ramp" "fix style plugin yield/drop" "fix style plugin yield/peak"
         "compute style plugin coord/mean" "compute style plugin dislocation/core"
         "compute style plugin stress/wall" "pair style plugin granular/hmt")
 for style in "${styles[@]}"; do

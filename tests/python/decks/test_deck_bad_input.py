@@ -61,7 +61,7 @@ BAD = [
     ("resume", "perhaps", "deck variable resume = perhaps must be yes, no or relaxed"),
     ("approach_settle", "-1", "deck variable approach_settle = -1 must be >= 0"),
     ("relax_stop", "never", "deck variable relax_stop = never must be steps or converged"),
-    ("shear_stop", "soon", "deck variable shear_stop = soon must be strain or yield"),
+    ("shear_stop", "soon", "deck variable shear_stop = soon must be strain, yield or peak"),
     ("yield_drop", "1.5", "deck variable yield_drop = 1.5 must lie in [0, 1)"),
     ("post_yield", "0", "deck variable post_yield = 0 must be > 0"),
     ("yield_after", "-1", "deck variable yield_after = -1 must be >= 0"),

@@ -127,8 +127,11 @@ def _lmp_pids_in(work):
 @pytest.mark.lammps
 def test_kill_mid_case_then_resume(tmp_path):
     out = tmp_path / "sweep"
+    # pair granular/hmt: the resumed case may take another place in its partition's list than before the kill,
+    # and stock pair granular (LAMMPS 2023+) then does not read its contact history back; that case is refused
+    # by design (test_resume_history.py), and which place it takes depends on the timing of the kill
     args = ["run", "--preset", "tiny", "--out", str(out), "--mus", "0.1", "0.3", "--set", "rate=0.1",
-            "--no-progress", "--keep-restarts"]
+            "--set", "pair=granular/hmt", "--no-progress", "--keep-restarts"]
 
     def start_and_kill():
         """Start the sweep, kill it (ranks first) once a case is past a complete shear restart and another
